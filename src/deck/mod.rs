@@ -1,0 +1,37 @@
+//! The mission deck: TOML text → validated [`Mission`].
+//!
+//! A deck names its inputs symbolically (`vehicle.sat.mass_kg`, `phase.20.print_interval_s`);
+//! every input can be overridden by that path (`--set`), a phase lists only what changes from
+//! the vehicle's previous phase (superseding), and every error carries its deck location and,
+//! for a misspelt key or name, the closest valid one. This module does not run anything.
+
+mod error;
+mod header;
+mod locate;
+pub mod overrides;
+mod resolve;
+mod schema;
+
+pub use error::{DeckError, Location};
+pub use header::header_print;
+
+use crate::mission::Mission;
+use std::path::Path;
+
+/// Load and validate a deck file, applying `--set` overrides (`PATH=VALUE`) first.
+pub fn load_file(path: &Path, overrides: &[String]) -> Result<Mission, DeckError> {
+    let text =
+        std::fs::read_to_string(path).map_err(|source| DeckError::Read { path: path.display().to_string(), source })?;
+    let file = path.file_name().map_or_else(|| path.display().to_string(), |f| f.to_string_lossy().into_owned());
+    load_str(&text, &file, overrides)
+}
+
+/// Load and validate deck text; `file` names it in error messages.
+pub fn load_str(text: &str, file: &str, overrides: &[String]) -> Result<Mission, DeckError> {
+    let text = overrides::apply(text, overrides)?;
+    let input: schema::DeckInput = toml::from_str(&text).map_err(|e| resolve::syntax_error(&text, file, &e))?;
+    let mut mission = resolve::resolve(input, &text, file)?;
+    mission.deck_text = text;
+    mission.overrides = overrides.to_vec();
+    Ok(mission)
+}

@@ -1,0 +1,782 @@
+//! Deck input → validated `Mission`: units to SI, defaults, superseding, name resolution and
+//! physical checks.
+
+use super::locate::locate;
+use super::schema::*;
+use super::{DeckError, Location};
+use crate::body::{CentralBody, Ellipsoid};
+use crate::env::gravity::ZonalSet;
+use crate::frame::{B1950Realisation, EarthRotation, InertialFrames};
+use crate::integrate::{Method, StepControl};
+use crate::mission::{InitialState, IntegrationFrame, Mission, OutputConfig, Vehicle};
+use crate::phase::{AtmosphereConfig, Criterion, CrossOp, ForceConfig, GravityConfig, MassChange, Phase, Repeat};
+use crate::vars::elements::Elements;
+use crate::vars::{suggest, Var};
+use nalgebra::Vector3;
+
+/// The prebuilt "standard" print list.
+pub const STANDARD_PRINT: &[Var] = &[
+    Var::TimeS,
+    Var::AltKm,
+    Var::Lat,
+    Var::Lon,
+    Var::SpeedRel,
+    Var::FpaRel,
+    Var::AzimuthRel,
+    Var::Mass,
+    Var::Mach,
+    Var::DynPressure,
+];
+
+/// The prebuilt "orbital" print list.
+pub const ORBITAL_PRINT: &[Var] = &[
+    Var::TimeS,
+    Var::SmaKm,
+    Var::Ecc,
+    Var::Inc,
+    Var::Raan,
+    Var::Argp,
+    Var::TrueAnomaly,
+    Var::ApoAlt,
+    Var::PeriAlt,
+    Var::Fpa,
+];
+
+/// Map a toml/serde error to a deck error with location and, for unknown keys, a suggestion.
+pub fn syntax_error(text: &str, file: &str, e: &toml::de::Error) -> DeckError {
+    let location = e.span().map(|s| Location::of_offset(text, s.start));
+    let msg = e.message();
+    if let Some(rest) = msg.strip_prefix("unknown field `") {
+        if let Some((key, tail)) = rest.split_once('`') {
+            let expected: Vec<&str> = tail.split('`').skip(1).step_by(2).collect();
+            let suggestion = suggest(key, expected.iter().copied()).first().map(|s| s.to_string());
+            return DeckError::UnknownKey {
+                file: file.to_owned(),
+                location,
+                key: key.to_owned(),
+                table: table_at(text, e.span().map_or(0, |s| s.start)),
+                suggestion,
+            };
+        }
+    }
+    if let Some(rest) = msg.strip_prefix("unknown variant `") {
+        if let Some((key, tail)) = rest.split_once('`') {
+            let expected: Vec<&str> = tail.split('`').skip(1).step_by(2).collect();
+            let suggestion = suggest(key, expected.iter().copied()).first().map(|s| s.to_string());
+            return DeckError::UnknownKey {
+                file: file.to_owned(),
+                location,
+                key: key.to_owned(),
+                table: table_at(text, e.span().map_or(0, |s| s.start)),
+                suggestion,
+            };
+        }
+    }
+    DeckError::Syntax { file: file.to_owned(), location, message: msg.trim().to_owned() }
+}
+
+/// The `[table]` header in force at byte `offset`.
+fn table_at(text: &str, offset: usize) -> Option<String> {
+    let before = &text[..offset.min(text.len())];
+    before
+        .lines()
+        .rev()
+        .map(str::trim)
+        .find(|l| l.starts_with('[') && l.ends_with(']'))
+        .map(|l| l.trim_matches(|c| c == '[' || c == ']').trim().to_owned())
+}
+
+struct Ctx<'a> {
+    text: &'a str,
+    file: &'a str,
+}
+
+impl Ctx<'_> {
+    fn invalid(&self, path: &[&str], reason: impl Into<String>) -> DeckError {
+        DeckError::Invalid {
+            file: self.file.to_owned(),
+            location: locate(self.text, path),
+            path: path.join("."),
+            reason: reason.into(),
+        }
+    }
+
+    /// Require a finite value satisfying `ok`, else an error saying `what`.
+    fn check(&self, path: &[&str], v: f64, ok: impl Fn(f64) -> bool, what: &str) -> Result<f64, DeckError> {
+        if !v.is_finite() {
+            return Err(self.invalid(path, format!("value {v} is not finite")));
+        }
+        if !ok(v) {
+            return Err(self.invalid(path, format!("value {v} {what}")));
+        }
+        Ok(v)
+    }
+
+    fn var(&self, path: &[&str], name: &str) -> Result<Var, DeckError> {
+        name.parse::<Var>().map_err(|e| self.invalid(path, e.to_string()))
+    }
+
+    fn one_of<T>(
+        &self,
+        path: &[&str],
+        a: Option<T>,
+        a_key: &str,
+        b: Option<T>,
+        b_key: &str,
+    ) -> Result<Option<(T, bool)>, DeckError> {
+        match (a, b) {
+            (Some(_), Some(_)) => Err(self.invalid(path, format!("give either `{a_key}` or `{b_key}`, not both"))),
+            (Some(x), None) => Ok(Some((x, true))),
+            (None, Some(x)) => Ok(Some((x, false))),
+            (None, None) => Ok(None),
+        }
+    }
+}
+
+/// Resolve a parsed deck into a mission.
+pub fn resolve(input: DeckInput, text: &str, file: &str) -> Result<Mission, DeckError> {
+    let cx = Ctx { text, file };
+    let epoch =
+        crate::time::parse_epoch(&input.mission.epoch).map_err(|e| cx.invalid(&["mission", "epoch"], e.to_string()))?;
+    let frame = match input.mission.frame.as_deref().unwrap_or("j2000") {
+        "greenwich" => IntegrationFrame::Greenwich,
+        "mean_of_1950" => IntegrationFrame::MeanOf1950,
+        "j2000" => IntegrationFrame::J2000,
+        other => {
+            let s = suggest(other, ["greenwich", "mean_of_1950", "j2000"]);
+            let hint = s.first().map(|s| format!("; did you mean `{s}`?")).unwrap_or_default();
+            return Err(cx.invalid(
+                &["mission", "frame"],
+                format!("unknown frame `{other}` (greenwich, mean_of_1950, j2000){hint}"),
+            ));
+        }
+    };
+    let mut body = resolve_body(&cx, input.mission.central_body.as_deref(), input.central_body.as_ref())?;
+    if input.central_body.as_ref().and_then(|b| b.greenwich_angle_deg).is_none() {
+        // θ0 from GMST at the epoch, carried into the integration frame (0 for greenwich).
+        let frames = InertialFrames::new(B1950Realisation::Fk4);
+        let rot = EarthRotation::from_gmst(&frames, frame, &epoch, 0.0, body.rotation.rate_rad_s).map_err(|e| {
+            cx.invalid(
+                &["mission", "epoch"],
+                format!("cannot compute the Greenwich angle at the epoch ({e}); give central_body.greenwich_angle_deg"),
+            )
+        })?;
+        body.rotation.theta0_rad = rot.theta0_rad;
+    }
+    let vehicle_names: Vec<String> = input.vehicle.keys().cloned().collect();
+    if vehicle_names.is_empty() {
+        return Err(cx.invalid(&["vehicle"], "the deck defines no vehicle"));
+    }
+    let phases = resolve_phases(&cx, &input.phase, &vehicle_names, &body)?;
+    let mut vehicles = Vec::with_capacity(vehicle_names.len());
+    for (name, v) in &input.vehicle {
+        vehicles.push(resolve_vehicle(&cx, name, v, &vehicle_names, &phases, &body)?);
+    }
+    let output = resolve_output(&cx, input.output.as_ref())?;
+    Ok(Mission {
+        name: input.mission.name.clone(),
+        epoch_text: input.mission.epoch.trim().to_owned(),
+        epoch,
+        frame,
+        body,
+        vehicles,
+        phases,
+        output,
+        max_phase_changes: input.mission.max_phase_changes.unwrap_or(100_000),
+        deck_text: String::new(),
+        overrides: Vec::new(),
+    })
+}
+
+fn resolve_body(cx: &Ctx, name: Option<&str>, b: Option<&CentralBodyInput>) -> Result<CentralBody, DeckError> {
+    let name = name.unwrap_or("earth");
+    if name != "earth" {
+        let s = suggest(name, ["earth"]);
+        let hint = s.first().map(|s| format!("; did you mean `{s}`?")).unwrap_or_default();
+        return Err(cx.invalid(
+            &["mission", "central_body"],
+            format!("unknown central body `{name}` (this build flies about: earth){hint}"),
+        ));
+    }
+    let mut body = CentralBody::earth_wgs84();
+    let Some(b) = b else { return Ok(body) };
+    let p = |k: &'static str| ["central_body", k];
+    if let Some((mu, si)) = cx.one_of(&["central_body"], b.mu_m3_s2, "mu_m3_s2", b.mu_km3_s2, "mu_km3_s2")? {
+        let key = if si { "mu_m3_s2" } else { "mu_km3_s2" };
+        let mu = cx.check(&p(key), mu, |x| x > 0.0, "must be positive")?;
+        body.mu_m3_s2 = if si { mu } else { mu * 1e9 };
+    }
+    if let Some((r, si)) = cx.one_of(
+        &["central_body"],
+        b.equatorial_radius_m,
+        "equatorial_radius_m",
+        b.equatorial_radius_km,
+        "equatorial_radius_km",
+    )? {
+        let key = if si { "equatorial_radius_m" } else { "equatorial_radius_km" };
+        let r = cx.check(&p(key), r, |x| x > 0.0, "must be positive")?;
+        body.ellipsoid.a_m = if si { r } else { r * 1e3 };
+    }
+    if let Some((f, direct)) =
+        cx.one_of(&["central_body"], b.flattening, "flattening", b.inverse_flattening, "inverse_flattening")?
+    {
+        body.ellipsoid = if direct {
+            let f = cx.check(&p("flattening"), f, |x| (0.0..1.0).contains(&x), "must be in [0, 1)")?;
+            Ellipsoid { flattening: f, ..body.ellipsoid }
+        } else {
+            let inv =
+                cx.check(&p("inverse_flattening"), f, |x| x > 1.0 || x == 0.0, "must be > 1 (or 0 for a sphere)")?;
+            Ellipsoid { flattening: if inv == 0.0 { 0.0 } else { 1.0 / inv }, ..body.ellipsoid }
+        };
+    }
+    if let Some(w) = b.rotation_rate_rad_s {
+        body.rotation.rate_rad_s = cx.check(
+            &p("rotation_rate_rad_s"),
+            w,
+            |x| x.abs() < 1e-2,
+            "is not a plausible rotation rate (|ω| < 0.01 rad/s)",
+        )?;
+    }
+    if let Some(g) = b.greenwich_angle_deg {
+        body.rotation.theta0_rad = cx.check(&p("greenwich_angle_deg"), g, |_| true, "")?.to_radians();
+    }
+    Ok(body)
+}
+
+fn resolve_output(cx: &Ctx, o: Option<&OutputInput>) -> Result<OutputConfig, DeckError> {
+    let mut print = STANDARD_PRINT.to_vec();
+    let mut csv_extra = Vec::new();
+    if let Some(o) = o {
+        if let Some(list) = &o.print {
+            print = match list.as_str() {
+                "standard" => STANDARD_PRINT.to_vec(),
+                "orbital" => ORBITAL_PRINT.to_vec(),
+                other => {
+                    return Err(
+                        cx.invalid(&["output", "print"], format!("unknown print list `{other}` (standard, orbital)"))
+                    )
+                }
+            };
+        }
+        if let Some(vars) = &o.print_vars {
+            print = vars
+                .iter()
+                .enumerate()
+                .map(|(i, n)| cx.var(&["output", "print_vars", &i.to_string()], n))
+                .collect::<Result<_, _>>()?;
+        }
+        if let Some(vars) = &o.append {
+            for (i, n) in vars.iter().enumerate() {
+                let v = cx.var(&["output", "append", &i.to_string()], n)?;
+                if !print.contains(&v) {
+                    print.push(v);
+                }
+            }
+        }
+        if let Some(vars) = &o.csv {
+            csv_extra = vars
+                .iter()
+                .enumerate()
+                .map(|(i, n)| cx.var(&["output", "csv", &i.to_string()], n))
+                .collect::<Result<_, _>>()?;
+        }
+    }
+    Ok(OutputConfig { print, csv_extra })
+}
+
+fn resolve_vehicle(
+    cx: &Ctx,
+    name: &str,
+    v: &VehicleInput,
+    names: &[String],
+    phases: &[Phase],
+    body: &CentralBody,
+) -> Result<Vehicle, DeckError> {
+    let p = |k: &'static str| ["vehicle", name, k];
+    let mass_kg = cx.check(&p("mass_kg"), v.mass_kg, |x| x > 0.0, "must be positive (kg)")?;
+    let area_m2 = cx.check(&p("area_m2"), v.area_m2.unwrap_or(0.0), |x| x >= 0.0, "must not be negative (m²)")?;
+    let cd = cx.check(&p("cd"), v.cd.unwrap_or(2.2), |x| x >= 0.0, "must not be negative")?;
+    let index = names.iter().position(|n| n == name).expect("name comes from the same map");
+    let own: Vec<u32> = phases.iter().filter(|ph| ph.vehicle == index).map(|ph| ph.id).collect();
+    let first_phase = match v.first_phase {
+        Some(id) if own.contains(&id) => id,
+        Some(id) => {
+            return Err(cx.invalid(
+                &p("first_phase"),
+                format!("phase {id} is not a phase of vehicle `{name}` (its phases: {own:?})"),
+            ))
+        }
+        None => *own.first().ok_or_else(|| cx.invalid(&["vehicle", name], format!("vehicle `{name}` has no phase")))?,
+    };
+    let initial = resolve_initial(cx, name, &v.initial, names, phases, body)?;
+    Ok(Vehicle { name: name.to_owned(), mass_kg, area_m2, cd, initial, first_phase })
+}
+
+fn deg(cx: &Ctx, path: &[&str], v: f64, lo: f64, hi: f64) -> Result<f64, DeckError> {
+    Ok(cx.check(path, v, |x| (lo..=hi).contains(&x), &format!("is outside [{lo}, {hi}] deg"))?.to_radians())
+}
+
+fn resolve_initial(
+    cx: &Ctx,
+    name: &str,
+    init: &InitialInput,
+    names: &[String],
+    phases: &[Phase],
+    body: &CentralBody,
+) -> Result<InitialState, DeckError> {
+    let base = ["vehicle", name, "initial"];
+    Ok(match init {
+        InitialInput::Cartesian(c) => {
+            let path = |k: &'static str| ["vehicle", name, "initial", "cartesian", k];
+            let (r, r_si) = cx
+                .one_of(&path("r_m"), c.r_m, "r_m", c.r_km, "r_km")?
+                .ok_or_else(|| cx.invalid(&base, "cartesian initial state needs `r_m` or `r_km`"))?;
+            let (v, v_si) = cx
+                .one_of(&path("v_m_s"), c.v_m_s, "v_m_s", c.v_km_s, "v_km_s")?
+                .ok_or_else(|| cx.invalid(&base, "cartesian initial state needs `v_m_s` or `v_km_s`"))?;
+            let r = Vector3::from(r) * if r_si { 1.0 } else { 1e3 };
+            let v = Vector3::from(v) * if v_si { 1.0 } else { 1e3 };
+            if !r.iter().chain(v.iter()).all(|x| x.is_finite()) {
+                return Err(cx.invalid(&base, "position and velocity must be finite"));
+            }
+            if r.norm() < 1.0 {
+                return Err(
+                    cx.invalid(&path(if r_si { "r_m" } else { "r_km" }), "position is at the centre of the body")
+                );
+            }
+            InitialState::Cartesian { r_m: r, v_m_s: v }
+        }
+        InitialInput::Keplerian(k) => {
+            let path = |key: &'static str| ["vehicle", name, "initial", "keplerian", key];
+            let (a, si) = cx
+                .one_of(&path("sma_km"), k.sma_m, "sma_m", k.sma_km, "sma_km")?
+                .ok_or_else(|| cx.invalid(&base, "keplerian initial state needs `sma_km` or `sma_m`"))?;
+            let a_key = if si { "sma_m" } else { "sma_km" };
+            let sma_m = cx.check(&path(a_key), a, |x| x != 0.0, "must not be zero")? * if si { 1.0 } else { 1e3 };
+            let ecc = cx.check(&path("ecc"), k.ecc, |x| x >= 0.0, "must not be negative")?;
+            if ecc >= 1.0 && sma_m > 0.0 {
+                return Err(cx.invalid(&path("ecc"), format!("eccentricity {ecc} ≥ 1 with a positive semi-major axis {sma_m} m is not a conic (an open orbit needs a < 0)")));
+            }
+            if ecc < 1.0 && sma_m < 0.0 {
+                return Err(cx.invalid(
+                    &path(a_key),
+                    format!("negative semi-major axis {sma_m} m with eccentricity {ecc} < 1 is not a conic"),
+                ));
+            }
+            if (ecc - 1.0).abs() < 1e-12 {
+                return Err(cx.invalid(&path("ecc"), "parabolic orbits (e = 1) cannot be given by a semi-major axis"));
+            }
+            let periapsis = sma_m * (1.0 - ecc);
+            if periapsis <= 0.0 {
+                return Err(cx.invalid(&path(a_key), format!("periapsis radius {periapsis} m is not positive")));
+            }
+            let el = Elements {
+                sma_m,
+                ecc,
+                inc_rad: deg(cx, &path("inc_deg"), k.inc_deg, 0.0, 180.0)?,
+                raan_rad: deg(cx, &path("raan_deg"), k.raan_deg, -360.0, 360.0)?,
+                argp_rad: deg(cx, &path("argp_deg"), k.argp_deg, -360.0, 360.0)?,
+                ta_rad: deg(cx, &path("ta_deg"), k.ta_deg, -360.0, 360.0)?,
+            };
+            if ecc > 1.0 {
+                let limit = (-1.0 / ecc).acos();
+                let nu = el.ta_rad.sin().atan2(el.ta_rad.cos());
+                if nu.abs() >= limit {
+                    return Err(cx.invalid(
+                        &path("ta_deg"),
+                        format!(
+                            "true anomaly {} deg is beyond the asymptote ±{:.6} deg of this hyperbola",
+                            k.ta_deg,
+                            limit.to_degrees()
+                        ),
+                    ));
+                }
+            }
+            let _ = body;
+            InitialState::Keplerian(el)
+        }
+        InitialInput::Geodetic(g) => {
+            let path = |key: &'static str| ["vehicle", name, "initial", "geodetic", key];
+            InitialState::Geodetic {
+                lat_rad: deg(cx, &path("lat_deg"), g.lat_deg, -90.0, 90.0)?,
+                lon_rad: deg(cx, &path("lon_deg"), g.lon_deg, -360.0, 360.0)?,
+                alt_m: cx.check(
+                    &path("alt_m"),
+                    g.alt_m,
+                    |x| x > -body.ellipsoid.b_m() * 0.5,
+                    "is below half the polar radius",
+                )?,
+                speed_m_s: cx.check(&path("speed_m_s"), g.speed_m_s, |x| x >= 0.0, "must not be negative")?,
+                fpa_rad: deg(cx, &path("fpa_deg"), g.fpa_deg, -90.0, 90.0)?,
+                az_rad: deg(cx, &path("az_deg"), g.az_deg, -360.0, 360.0)?,
+                inertial: g.inertial,
+            }
+        }
+        InitialInput::Pad(p) => {
+            let path = |key: &'static str| ["vehicle", name, "initial", "pad", key];
+            InitialState::Pad {
+                lat_rad: deg(cx, &path("lat_deg"), p.lat_deg, -90.0, 90.0)?,
+                lon_rad: deg(cx, &path("lon_deg"), p.lon_deg, -360.0, 360.0)?,
+                alt_m: cx.check(
+                    &path("alt_m"),
+                    p.alt_m,
+                    |x| (-500.0..=10_000.0).contains(&x),
+                    "is not a plausible pad altitude (−500 m to 10 km)",
+                )?,
+                azimuth_rad: deg(cx, &path("azimuth_deg"), p.azimuth_deg, -360.0, 360.0)?,
+            }
+        }
+        InitialInput::FromVehicle(f) => {
+            let path = |key: &'static str| ["vehicle", name, "initial", "from_vehicle", key];
+            let parent = names.iter().position(|n| *n == f.vehicle).ok_or_else(|| {
+                let s = suggest(&f.vehicle, names.iter().map(String::as_str));
+                let hint = s.first().map(|s| format!("; did you mean `{s}`?")).unwrap_or_default();
+                cx.invalid(&path("vehicle"), format!("unknown vehicle `{}`{hint}", f.vehicle))
+            })?;
+            if names[parent] == name {
+                return Err(cx.invalid(&path("vehicle"), "a vehicle cannot separate from itself"));
+            }
+            if !phases.iter().any(|p| p.id == f.phase && p.vehicle == parent) {
+                return Err(
+                    cx.invalid(&path("phase"), format!("phase {} is not a phase of vehicle `{}`", f.phase, f.vehicle))
+                );
+            }
+            InitialState::FromVehicle { vehicle: parent, phase: f.phase }
+        }
+    })
+}
+
+/// Built-in defaults a vehicle's first phase starts from.
+fn default_phase(vehicle: usize) -> Phase {
+    Phase {
+        id: 0,
+        vehicle,
+        method: Method::Rkf78,
+        step: StepControl::Variable {
+            initial_step_s: 10.0,
+            min_step_s: 1e-6,
+            max_step_s: 3_600.0,
+            rel_tol: 1e-12,
+            abs_tol: 1e-6,
+        },
+        print_interval_s: None,
+        criteria: Vec::new(),
+        criteria_text: Vec::new(),
+        mass_change: None,
+        next: None,
+        forces: ForceConfig {
+            gravity: GravityConfig::Zonal { j: ZonalSet::Egm96.constants().2, r_ref_m: ZonalSet::Egm96.constants().1 },
+            drag: true,
+            corotating_atmosphere: true,
+            atmosphere: AtmosphereConfig {
+                model: "exponential".into(),
+                rho0_kg_m3: 1.225,
+                scale_height_m: 8_500.0,
+                ref_alt_m: 0.0,
+            },
+        },
+        event_tol_s: 1e-9,
+        max_check_interval_s: 60.0,
+        repeat: None,
+    }
+}
+
+fn resolve_phases(
+    cx: &Ctx,
+    inputs: &std::collections::BTreeMap<String, PhaseInput>,
+    vehicles: &[String],
+    body: &CentralBody,
+) -> Result<Vec<Phase>, DeckError> {
+    let mut ids: Vec<(u32, &str, &PhaseInput)> = Vec::with_capacity(inputs.len());
+    for (key, p) in inputs {
+        let id: u32 = key
+            .parse()
+            .map_err(|_| cx.invalid(&["phase", key], format!("phase id `{key}` is not a non-negative integer")))?;
+        ids.push((id, key, p));
+    }
+    ids.sort_by_key(|x| x.0);
+    if ids.is_empty() {
+        return Err(cx.invalid(&["phase"], "the deck defines no phase"));
+    }
+    let mut last_of_vehicle: Vec<Option<Phase>> = vec![None; vehicles.len()];
+    let mut last_vehicle: Option<usize> = None;
+    let mut out: Vec<Phase> = Vec::with_capacity(ids.len());
+    for &(id, key, p) in &ids {
+        let path = |k: &'static str| ["phase", key, k];
+        let vehicle = match &p.vehicle {
+            Some(name) => vehicles.iter().position(|v| v == name).ok_or_else(|| {
+                let s = suggest(name, vehicles.iter().map(String::as_str));
+                let hint = s.first().map(|s| format!("; did you mean `{s}`?")).unwrap_or_default();
+                cx.invalid(&path("vehicle"), format!("unknown vehicle `{name}`{hint}"))
+            })?,
+            None if vehicles.len() == 1 => 0,
+            None => last_vehicle.ok_or_else(|| {
+                cx.invalid(&["phase", key], "the first phase must name its `vehicle` when the deck has several")
+            })?,
+        };
+        last_vehicle = Some(vehicle);
+        let mut ph = last_of_vehicle[vehicle].clone().unwrap_or_else(|| default_phase(vehicle));
+        ph.id = id;
+        ph.mass_change = None;
+        ph.next = None;
+        ph.repeat = None;
+        supersede(cx, key, p, &mut ph, body)?;
+        if ph.criteria.is_empty() {
+            return Err(
+                cx.invalid(&["phase", key], "phase has no termination criterion (give `end = [...]` or `duration_s`)")
+            );
+        }
+        ph.next = p.next;
+        if let Some(r) = &p.repeat {
+            if r.count == 0 {
+                return Err(cx.invalid(&path("repeat"), "repeat count must be at least 1"));
+            }
+            let through = r.through.unwrap_or(id);
+            if through < id {
+                return Err(cx.invalid(
+                    &path("repeat"),
+                    format!("repeat series must end at or after phase {id}, not at {through}"),
+                ));
+            }
+            ph.repeat = Some(Repeat { count: r.count, through });
+        }
+        last_of_vehicle[vehicle] = Some(ph.clone());
+        out.push(ph);
+    }
+    // Default `next`: the next higher id of the same vehicle. Validate explicit ones.
+    for i in 0..out.len() {
+        let key = out[i].id.to_string();
+        if let Some(n) = out[i].next {
+            match out.iter().find(|q| q.id == n) {
+                None => return Err(cx.invalid(&["phase", &key, "next"], format!("phase {n} does not exist"))),
+                Some(q) if q.vehicle != out[i].vehicle => {
+                    return Err(cx.invalid(&["phase", &key, "next"], format!("phase {n} belongs to another vehicle")))
+                }
+                _ => {}
+            }
+        } else {
+            out[i].next = out[i + 1..].iter().find(|q| q.vehicle == out[i].vehicle).map(|q| q.id);
+        }
+        if let Some(r) = out[i].repeat {
+            match out.iter().find(|q| q.id == r.through) {
+                Some(q) if q.vehicle == out[i].vehicle => {}
+                _ => {
+                    return Err(cx.invalid(
+                        &["phase", &key, "repeat"],
+                        format!("repeat series end {} is not a phase of the same vehicle", r.through),
+                    ))
+                }
+            }
+        }
+    }
+    Ok(out)
+}
+
+fn supersede(cx: &Ctx, key: &str, p: &PhaseInput, ph: &mut Phase, body: &CentralBody) -> Result<(), DeckError> {
+    let path = |k: &'static str| ["phase", key, k];
+    let positive = |k: &'static str, v: f64| cx.check(&path(k), v, |x| x > 0.0, "must be positive");
+    if let Some(m) = &p.integrator {
+        ph.method = m.parse::<Method>().map_err(|e| cx.invalid(&path("integrator"), e.to_string()))?;
+    }
+    let (mut h, mut variable, mut rel, mut abs, mut hmin, mut hmax) = match ph.step {
+        StepControl::Fixed { step_s } => (step_s, false, 1e-12, 1e-6, 1e-6, 3_600.0),
+        StepControl::Variable { initial_step_s, min_step_s, max_step_s, rel_tol, abs_tol } => {
+            (initial_step_s, true, rel_tol, abs_tol, min_step_s, max_step_s)
+        }
+    };
+    if let Some(v) = p.step_s {
+        h = positive("step_s", v)?;
+    }
+    if let Some(v) = p.variable_step {
+        variable = v;
+    }
+    if let Some(v) = p.rel_tol {
+        rel = cx.check(&path("rel_tol"), v, |x| x > 0.0 && x < 1.0, "must be in (0, 1)")?;
+    }
+    if let Some(v) = p.abs_tol {
+        abs = positive("abs_tol", v)?;
+    }
+    if let Some(v) = p.min_step_s {
+        hmin = positive("min_step_s", v)?;
+    }
+    if let Some(v) = p.max_step_s {
+        hmax = positive("max_step_s", v)?;
+    }
+    if variable && hmin > hmax {
+        return Err(cx.invalid(&path("min_step_s"), format!("minimum step {hmin} s exceeds maximum step {hmax} s")));
+    }
+    ph.step = if variable {
+        StepControl::Variable {
+            initial_step_s: h.clamp(hmin, hmax),
+            min_step_s: hmin,
+            max_step_s: hmax,
+            rel_tol: rel,
+            abs_tol: abs,
+        }
+    } else {
+        StepControl::Fixed { step_s: h }
+    };
+    if let Some(v) = p.print_interval_s {
+        ph.print_interval_s = Some(positive("print_interval_s", v)?);
+    }
+    if let Some(v) = p.event_tol_s {
+        ph.event_tol_s = cx.check(&path("event_tol_s"), v, |x| x > 0.0 && x <= 1.0, "must be in (0, 1] s")?;
+    }
+    if let Some(v) = p.max_check_interval_s {
+        ph.max_check_interval_s = positive("max_check_interval_s", v)?;
+    }
+    if p.end.is_some() || p.duration_s.is_some() {
+        let mut criteria = Vec::new();
+        if let Some(d) = p.duration_s {
+            let d = cx.check(&path("duration_s"), d, |x| x >= 0.0, "must not be negative")?;
+            criteria.push(Criterion { var: Var::PhaseTimeS, op: CrossOp::Reach, value: d });
+        }
+        for (i, c) in p.end.iter().flatten().enumerate() {
+            let idx = i.to_string();
+            let var = cx.var(&["phase", key, "end", &idx], &c.var)?;
+            let value = cx.check(&["phase", key, "end", &idx], c.value, |_| true, "")?;
+            criteria.push(Criterion { var, op: c.op, value });
+        }
+        if criteria.len() > 4 {
+            return Err(cx.invalid(
+                &path("end"),
+                format!("a phase takes at most 4 termination criteria, this one has {}", criteria.len()),
+            ));
+        }
+        ph.criteria_text = criteria.iter().map(|c| c.to_string()).collect();
+        ph.criteria = criteria;
+    }
+    match (p.set_mass_kg, p.jettison_kg) {
+        (Some(_), Some(_)) => {
+            return Err(cx.invalid(&path("jettison_kg"), "give either `set_mass_kg` or `jettison_kg`, not both"))
+        }
+        (Some(m), None) => ph.mass_change = Some(MassChange::SetKg(positive("set_mass_kg", m)?)),
+        (None, Some(m)) => ph.mass_change = Some(MassChange::JettisonKg(positive("jettison_kg", m)?)),
+        (None, None) => {}
+    }
+    if let Some(g) = &p.gravity {
+        ph.forces.gravity = resolve_gravity(cx, key, g, body)?;
+    }
+    if let Some(d) = p.drag {
+        ph.forces.drag = d;
+    }
+    if let Some(c) = p.corotating_atmosphere {
+        ph.forces.corotating_atmosphere = c;
+    }
+    if let Some(a) = &p.atmosphere {
+        ph.forces.atmosphere = resolve_atmosphere(cx, key, a)?;
+    }
+    Ok(())
+}
+
+fn resolve_gravity(cx: &Ctx, key: &str, g: &GravityInput, body: &CentralBody) -> Result<GravityConfig, DeckError> {
+    let path = |k: &'static str| ["phase", key, "gravity", k];
+    let forbid = |name: &'static str, given: bool, model: &str| -> Result<(), DeckError> {
+        if given {
+            Err(cx.invalid(&path(name), format!("`{name}` does not apply to gravity model `{model}`")))
+        } else {
+            Ok(())
+        }
+    };
+    match g.model.as_str() {
+        "point" => {
+            for (n, given) in [
+                ("set", g.set.is_some()),
+                ("j2", g.j2.is_some()),
+                ("field", g.field.is_some()),
+                ("degree", g.degree.is_some()),
+            ] {
+                forbid(n, given, "point")?;
+            }
+            Ok(GravityConfig::Point)
+        }
+        "zonal" => {
+            forbid("field", g.field.is_some(), "zonal")?;
+            forbid("degree", g.degree.is_some(), "zonal")?;
+            let set = match g.set.as_deref() {
+                None if g.j2.is_some() || g.j3.is_some() || g.j4.is_some() => None,
+                None => Some(ZonalSet::Egm96),
+                Some(name) => Some(ZonalSet::from_name(name).map_err(|e| cx.invalid(&path("set"), e.to_string()))?),
+            };
+            let mut j = set.map_or([0.0; 3], |s| s.constants().2);
+            for (i, (name, v)) in [("j2", g.j2), ("j3", g.j3), ("j4", g.j4)].into_iter().enumerate() {
+                if let Some(v) = v {
+                    j[i] = cx.check(
+                        &path(name),
+                        v,
+                        |x| x.abs() < 0.1,
+                        "is not a plausible zonal coefficient (|J| < 0.1)",
+                    )?;
+                }
+            }
+            let r_ref_m = match (g.r_ref_m, set) {
+                (Some(r), _) => cx.check(&path("r_ref_m"), r, |x| x > 0.0, "must be positive")?,
+                (None, None) => body.ellipsoid.a_m,
+                (None, Some(s)) => s.constants().1,
+            };
+            Ok(GravityConfig::Zonal { j, r_ref_m })
+        }
+        "harmonics" => {
+            for (n, given) in [
+                ("set", g.set.is_some()),
+                ("j2", g.j2.is_some()),
+                ("j3", g.j3.is_some()),
+                ("j4", g.j4.is_some()),
+                ("r_ref_m", g.r_ref_m.is_some()),
+            ] {
+                forbid(n, given, "harmonics")?;
+            }
+            let field = g.field.clone().ok_or_else(|| {
+                cx.invalid(
+                    &["phase", key, "gravity"],
+                    "harmonics gravity needs `field` (egm96, jgm3, eigen6s or a .gfc path)",
+                )
+            })?;
+            let degree = g.degree.unwrap_or(12);
+            let order = g.order.unwrap_or(degree);
+            if order > degree {
+                return Err(cx.invalid(&path("order"), format!("order {order} exceeds degree {degree}")));
+            }
+            Ok(GravityConfig::Harmonics { field, degree, order })
+        }
+        other => {
+            let s = suggest(other, ["point", "zonal", "harmonics"]);
+            let hint = s.first().map(|s| format!("; did you mean `{s}`?")).unwrap_or_default();
+            Err(cx.invalid(&path("model"), format!("unknown gravity model `{other}` (point, zonal, harmonics){hint}")))
+        }
+    }
+}
+
+fn resolve_atmosphere(cx: &Ctx, key: &str, a: &AtmosphereInput) -> Result<AtmosphereConfig, DeckError> {
+    let path = |k: &'static str| ["phase", key, "atmosphere", k];
+    const MODELS: [&str; 4] = ["exponential", "us1962", "us1976", "ardc1959"];
+    if !MODELS.contains(&a.model.as_str()) {
+        let s = suggest(&a.model, MODELS);
+        let hint = s.first().map(|s| format!("; did you mean `{s}`?")).unwrap_or_default();
+        return Err(
+            cx.invalid(&path("model"), format!("unknown atmosphere model `{}` ({}){hint}", a.model, MODELS.join(", ")))
+        );
+    }
+    if a.model != "exponential" && (a.rho0_kg_m3.is_some() || a.scale_height_m.is_some() || a.ref_alt_m.is_some()) {
+        return Err(cx.invalid(
+            &["phase", key, "atmosphere"],
+            format!("rho0_kg_m3 / scale_height_m / ref_alt_m apply only to the exponential model, not `{}`", a.model),
+        ));
+    }
+    Ok(AtmosphereConfig {
+        model: a.model.clone(),
+        rho0_kg_m3: cx.check(
+            &path("rho0_kg_m3"),
+            a.rho0_kg_m3.unwrap_or(1.225),
+            |x| x >= 0.0,
+            "must not be negative",
+        )?,
+        scale_height_m: cx.check(
+            &path("scale_height_m"),
+            a.scale_height_m.unwrap_or(8_500.0),
+            |x| x > 0.0,
+            "must be positive",
+        )?,
+        ref_alt_m: cx.check(&path("ref_alt_m"), a.ref_alt_m.unwrap_or(0.0), |_| true, "")?,
+    })
+}

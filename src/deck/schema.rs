@@ -1,0 +1,209 @@
+//! The deck's TOML shape: what a user may write. Every table denies unknown keys so a typo is
+//! an error with its location. Values here are as written (units in the key names); the
+//! resolver turns them into SI and validates them.
+
+use serde::Deserialize;
+use std::collections::BTreeMap;
+
+/// The whole deck.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DeckInput {
+    pub mission: MissionInput,
+    #[serde(default)]
+    pub central_body: Option<CentralBodyInput>,
+    #[serde(default)]
+    pub output: Option<OutputInput>,
+    pub vehicle: BTreeMap<String, VehicleInput>,
+    pub phase: BTreeMap<String, PhaseInput>,
+}
+
+/// `[mission]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MissionInput {
+    pub name: String,
+    /// Epoch of T = 0 with its time scale, e.g. "2000-01-01T12:00:00 TT".
+    pub epoch: String,
+    #[serde(default)]
+    pub central_body: Option<String>,
+    #[serde(default)]
+    pub frame: Option<String>,
+    #[serde(default)]
+    pub max_phase_changes: Option<u32>,
+}
+
+/// `[central_body]`: overrides of the body's constants.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CentralBodyInput {
+    pub mu_m3_s2: Option<f64>,
+    pub mu_km3_s2: Option<f64>,
+    pub equatorial_radius_m: Option<f64>,
+    pub equatorial_radius_km: Option<f64>,
+    pub flattening: Option<f64>,
+    pub inverse_flattening: Option<f64>,
+    pub rotation_rate_rad_s: Option<f64>,
+    pub greenwich_angle_deg: Option<f64>,
+}
+
+/// `[output]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OutputInput {
+    /// Prebuilt print list: "standard" or "orbital".
+    pub print: Option<String>,
+    /// Replace the print list entirely.
+    pub print_vars: Option<Vec<String>>,
+    /// Append to the print list.
+    pub append: Option<Vec<String>>,
+    /// Extra CSV columns.
+    pub csv: Option<Vec<String>>,
+}
+
+/// `[vehicle.NAME]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VehicleInput {
+    pub mass_kg: f64,
+    #[serde(default)]
+    pub area_m2: Option<f64>,
+    #[serde(default)]
+    pub cd: Option<f64>,
+    #[serde(default)]
+    pub first_phase: Option<u32>,
+    pub initial: InitialInput,
+}
+
+/// `[vehicle.NAME.initial.KIND]`: exactly one kind.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "snake_case")]
+pub enum InitialInput {
+    Cartesian(CartesianInput),
+    Keplerian(KeplerianInput),
+    Geodetic(GeodeticInput),
+    Pad(PadInput),
+    FromVehicle(FromVehicleInput),
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CartesianInput {
+    pub r_m: Option<[f64; 3]>,
+    pub r_km: Option<[f64; 3]>,
+    pub v_m_s: Option<[f64; 3]>,
+    pub v_km_s: Option<[f64; 3]>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct KeplerianInput {
+    pub sma_km: Option<f64>,
+    pub sma_m: Option<f64>,
+    pub ecc: f64,
+    pub inc_deg: f64,
+    pub raan_deg: f64,
+    pub argp_deg: f64,
+    pub ta_deg: f64,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GeodeticInput {
+    pub lat_deg: f64,
+    pub lon_deg: f64,
+    pub alt_m: f64,
+    pub speed_m_s: f64,
+    pub fpa_deg: f64,
+    pub az_deg: f64,
+    #[serde(default)]
+    pub inertial: bool,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PadInput {
+    pub lat_deg: f64,
+    pub lon_deg: f64,
+    #[serde(default)]
+    pub alt_m: f64,
+    pub azimuth_deg: f64,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FromVehicleInput {
+    pub vehicle: String,
+    pub phase: u32,
+}
+
+/// `[phase.ID]`: every key optional; what is missing carries over from the vehicle's previous
+/// phase (or the built-in default for its first phase).
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PhaseInput {
+    pub vehicle: Option<String>,
+    pub integrator: Option<String>,
+    pub step_s: Option<f64>,
+    pub variable_step: Option<bool>,
+    pub rel_tol: Option<f64>,
+    pub abs_tol: Option<f64>,
+    pub min_step_s: Option<f64>,
+    pub max_step_s: Option<f64>,
+    pub print_interval_s: Option<f64>,
+    pub end: Option<Vec<CriterionInput>>,
+    pub duration_s: Option<f64>,
+    pub set_mass_kg: Option<f64>,
+    pub jettison_kg: Option<f64>,
+    pub next: Option<u32>,
+    pub repeat: Option<RepeatInput>,
+    pub event_tol_s: Option<f64>,
+    pub max_check_interval_s: Option<f64>,
+    pub gravity: Option<GravityInput>,
+    pub drag: Option<bool>,
+    pub corotating_atmosphere: Option<bool>,
+    pub atmosphere: Option<AtmosphereInput>,
+}
+
+/// `{ var = "...", op = "rise|fall|cross|reach", value = ... }`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CriterionInput {
+    pub var: String,
+    pub op: crate::phase::CrossOp,
+    pub value: f64,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RepeatInput {
+    pub count: u32,
+    pub through: Option<u32>,
+}
+
+/// `gravity = { model = "point" | "zonal" | "harmonics", … }`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GravityInput {
+    pub model: String,
+    /// Zonal constant set: "wgs84", "egm96", "jgm3".
+    pub set: Option<String>,
+    pub j2: Option<f64>,
+    pub j3: Option<f64>,
+    pub j4: Option<f64>,
+    pub r_ref_m: Option<f64>,
+    /// Harmonics field: "egm96", "jgm3", "eigen6s" or a .gfc path.
+    pub field: Option<String>,
+    pub degree: Option<usize>,
+    pub order: Option<usize>,
+}
+
+/// `atmosphere = { model = "...", … }`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AtmosphereInput {
+    pub model: String,
+    pub rho0_kg_m3: Option<f64>,
+    pub scale_height_m: Option<f64>,
+    pub ref_alt_m: Option<f64>,
+}

@@ -1,0 +1,82 @@
+//! A vehicle's initial inertial state from the way the deck gives it.
+
+use super::InitialState;
+use crate::body::CentralBody;
+use crate::frame::geodetic::{geodetic_to_body_fixed, Geodetic};
+use crate::frame::ned_from_earth_fixed;
+use crate::vars::elements;
+use nalgebra::Vector3;
+
+/// Inertial position (m) and velocity (m/s) at T = 0 in the integration frame, or `None` for a
+/// vehicle whose state comes from another vehicle during the run.
+pub fn initial_state(init: &InitialState, body: &CentralBody) -> Option<(Vector3<f64>, Vector3<f64>)> {
+    let omega = body.rotation.omega_rad_s();
+    let on_surface = |lat_rad: f64, lon_rad: f64, alt_m: f64| {
+        let r_bf = geodetic_to_body_fixed(&Geodetic { lat_rad, lon_rad, alt_m }, &body.ellipsoid);
+        body.rotation.to_inertial(0.0, &r_bf)
+    };
+    match *init {
+        InitialState::Cartesian { r_m, v_m_s } => Some((r_m, v_m_s)),
+        InitialState::Keplerian(el) => Some(elements::to_state(&el, body.mu_m3_s2)),
+        InitialState::Geodetic { lat_rad, lon_rad, alt_m, speed_m_s, fpa_rad, az_rad, inertial } => {
+            let r = on_surface(lat_rad, lon_rad, alt_m);
+            let (sf, cf) = fpa_rad.sin_cos();
+            let (sa, ca) = az_rad.sin_cos();
+            let v_ned = Vector3::new(speed_m_s * cf * ca, speed_m_s * cf * sa, -speed_m_s * sf);
+            let v_bf = ned_from_earth_fixed(lat_rad, lon_rad).matrix().transpose() * v_ned;
+            let v_axes = body.rotation.to_inertial(0.0, &v_bf);
+            let v = if inertial { v_axes } else { v_axes + omega.cross(&r) };
+            Some((r, v))
+        }
+        InitialState::Pad { lat_rad, lon_rad, alt_m, .. } => {
+            let r = on_surface(lat_rad, lon_rad, alt_m);
+            Some((r, omega.cross(&r)))
+        }
+        InitialState::FromVehicle { .. } => None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::vars::{Derived, Sample, Var};
+
+    /// Geodetic initial conditions come back out of the symbol table unchanged.
+    #[test]
+    fn geodetic_inputs_round_trip_through_vars() {
+        let mut body = CentralBody::earth_wgs84();
+        body.rotation.theta0_rad = 1.0;
+        let init = InitialState::Geodetic {
+            lat_rad: 28.5f64.to_radians(),
+            lon_rad: (-80.6f64).to_radians(),
+            alt_m: 120_000.0,
+            speed_m_s: 7_500.0,
+            fpa_rad: (-1.5f64).to_radians(),
+            az_rad: 100f64.to_radians(),
+            inertial: false,
+        };
+        let (r, v) = initial_state(&init, &body).unwrap();
+        let d = Derived::new(&Sample::kinematic(0.0, 0.0, r, v, 1.0), &body);
+        let close = |var: Var, want: f64, tol: f64| {
+            let got = var.eval(&d);
+            assert!((got - want).abs() < tol, "{}: {got} vs {want}", var.name());
+        };
+        close(Var::Lat, 28.5, 1e-12);
+        close(Var::Lon, -80.6, 1e-12);
+        close(Var::Alt, 120_000.0, 1e-7);
+        close(Var::SpeedRel, 7_500.0, 1e-9);
+        close(Var::FpaRel, -1.5, 1e-12);
+        close(Var::AzimuthRel, 100.0, 1e-10);
+    }
+
+    /// A vehicle on the pad moves with the surface: zero Earth-relative speed, inertial speed ωρ.
+    #[test]
+    fn pad_rotates_with_the_earth() {
+        let body = CentralBody::earth_wgs84();
+        let init = InitialState::Pad { lat_rad: 0.0, lon_rad: 0.0, alt_m: 0.0, azimuth_rad: 1.0 };
+        let (r, v) = initial_state(&init, &body).unwrap();
+        let d = Derived::new(&Sample::kinematic(0.0, 0.0, r, v, 1.0), &body);
+        assert!(Var::SpeedRel.eval(&d) < 1e-9);
+        assert!((Var::Speed.eval(&d) - body.rotation.rate_rad_s * body.ellipsoid.a_m).abs() < 1e-9);
+    }
+}

@@ -1,0 +1,10 @@
+//! Missions: the validated configuration (`Mission`) and the run loop over vehicles that
+//! drives the phase sequencer and feeds the output sinks.
+
+mod config;
+mod initial;
+pub mod run;
+
+pub use config::{InitialState, IntegrationFrame, Mission, OutputConfig, Vehicle};
+pub use initial::initial_state;
+pub use run::{run, PhaseEventKind, PhaseEventRecord, RunError, RunSummary, Sink, VehicleFinal};

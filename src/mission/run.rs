@@ -1,0 +1,572 @@
+//! The run loop: each vehicle flies its phase chain; the sequencer steps the integrator,
+//! evaluates criteria on accepted steps, locates crossings, applies phase changes and services
+//! print interrupts.
+
+use super::{initial_state, Mission};
+use crate::dynamics::{build_forces, DynamicsError, PointMass3Dof};
+use crate::integrate::{IntegrateError, Integrator, StepOutcome};
+use crate::phase::locate::illinois;
+use crate::phase::{Criterion, MassChange, Phase};
+use crate::vars::{Derived, Var};
+use nalgebra::Vector3;
+use serde::Serialize;
+
+/// Kinds of phase events.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PhaseEventKind {
+    /// A phase started.
+    PhaseStart,
+    /// A phase ended because a criterion fired.
+    PhaseEnd,
+    /// Mass was dropped or set at a phase start.
+    Jettison,
+    /// A vehicle separated from its parent and began its own flight.
+    Separation,
+    /// The vehicle's flight ended (last phase over).
+    RunEnd,
+}
+
+/// One phase event, as reported to sinks and in `summary.json`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PhaseEventRecord {
+    /// Time since T = 0, s.
+    pub t_s: f64,
+    /// Vehicle name.
+    pub vehicle: String,
+    /// Phase id.
+    pub phase: u32,
+    /// What happened.
+    pub kind: PhaseEventKind,
+    /// Criteria that fired (text), for phase ends; several when they tie.
+    pub criterion: Option<String>,
+    /// Free-form detail (mass values, next phase).
+    pub detail: Option<String>,
+}
+
+/// Final state of a vehicle.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct VehicleFinal {
+    /// Time since T = 0, s.
+    pub t_s: f64,
+    /// Position in the integration frame, m.
+    pub r_m: [f64; 3],
+    /// Velocity in the integration frame, m/s.
+    pub v_m_s: [f64; 3],
+    /// Mass, kg.
+    pub mass_kg: f64,
+    /// Last phase flown.
+    pub phase: u32,
+}
+
+/// Everything a run reports at the end.
+#[derive(Debug, Clone, Default, Serialize)]
+pub struct RunSummary {
+    /// Final state per vehicle, in deck order.
+    pub finals: Vec<(String, VehicleFinal)>,
+    /// Every phase event in the order it happened (per vehicle, vehicles in flight order).
+    pub events: Vec<PhaseEventRecord>,
+    /// Right-hand-side evaluations, all vehicles.
+    pub rhs_evaluations: u64,
+    /// Accepted integration steps, all vehicles.
+    pub steps: u64,
+}
+
+/// A print point handed to sinks.
+pub struct PrintPoint<'a> {
+    /// Vehicle name.
+    pub vehicle: &'a str,
+    /// Phase id.
+    pub phase: u32,
+    /// Everything derivable at the instant.
+    pub d: &'a Derived,
+}
+
+/// Where print points and events go (CSV, text print, recorder, ROS publisher…).
+pub trait Sink {
+    /// A print point.
+    fn print_point(&mut self, p: &PrintPoint) -> std::io::Result<()>;
+    /// A phase event.
+    fn event(&mut self, e: &PhaseEventRecord) -> std::io::Result<()>;
+}
+
+/// Why a run stopped early.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum RunError {
+    /// The integrator failed (step below minimum, non-finite state).
+    #[error("vehicle `{vehicle}`, phase {phase}, t = {t_s} s: {source}")]
+    Numerical {
+        /// Vehicle.
+        vehicle: String,
+        /// Phase.
+        phase: u32,
+        /// Time of the failure, s.
+        t_s: f64,
+        /// Cause.
+        source: IntegrateError,
+    },
+    /// A force model failed.
+    #[error("vehicle `{vehicle}`, phase {phase}, t = {t_s} s: {source}")]
+    Model {
+        /// Vehicle.
+        vehicle: String,
+        /// Phase.
+        phase: u32,
+        /// Time, s.
+        t_s: f64,
+        /// Cause.
+        source: DynamicsError,
+    },
+    /// The phase chain did not end.
+    #[error("vehicle `{vehicle}` made {changes} phase changes without finishing (limit mission.max_phase_changes); last phase {phase}")]
+    EndlessLoop {
+        /// Vehicle.
+        vehicle: String,
+        /// Phase changes made.
+        changes: u32,
+        /// Last phase.
+        phase: u32,
+    },
+    /// A vehicle separates from a parent phase that was never flown.
+    #[error("vehicle `{vehicle}` separates at phase {phase} of `{parent}`, which that vehicle never started")]
+    SeparationNotReached {
+        /// Vehicle.
+        vehicle: String,
+        /// Parent vehicle.
+        parent: String,
+        /// Parent phase.
+        phase: u32,
+    },
+    /// A mass change would leave no mass.
+    #[error("vehicle `{vehicle}`, phase {phase}: jettison of {jettison_kg} kg exceeds the mass {mass_kg} kg")]
+    MassExhausted {
+        /// Vehicle.
+        vehicle: String,
+        /// Phase.
+        phase: u32,
+        /// Mass before, kg.
+        mass_kg: f64,
+        /// Jettisoned, kg.
+        jettison_kg: f64,
+    },
+    /// A sink could not write.
+    #[error("writing output: {0}")]
+    Output(#[from] std::io::Error),
+}
+
+/// State handed from a parent vehicle to a separating one: (t, r, v).
+type Separation = (f64, Vector3<f64>, Vector3<f64>);
+
+/// Fly every vehicle of the mission; vehicles that separate from another fly after it.
+pub fn run(mission: &Mission, sink: &mut dyn Sink) -> Result<RunSummary, RunError> {
+    let mut summary = RunSummary::default();
+    let mut separations: Vec<((usize, u32), Separation)> = Vec::new();
+    let mut finals: Vec<Option<VehicleFinal>> = vec![None; mission.vehicles.len()];
+    for vi in flight_order(mission) {
+        let v = &mission.vehicles[vi];
+        let start = match initial_state(&v.initial, &mission.body) {
+            Some((r, v)) => (0.0, r, v),
+            None => {
+                let super::InitialState::FromVehicle { vehicle: parent, phase } = v.initial else {
+                    unreachable!("initial_state returns None only for FromVehicle")
+                };
+                let found = separations.iter().find(|(k, _)| *k == (parent, phase)).map(|(_, s)| *s);
+                let s = found.ok_or_else(|| RunError::SeparationNotReached {
+                    vehicle: v.name.clone(),
+                    parent: mission.vehicles[parent].name.clone(),
+                    phase,
+                })?;
+                let ev = PhaseEventRecord {
+                    t_s: s.0,
+                    vehicle: v.name.clone(),
+                    phase: v.first_phase,
+                    kind: PhaseEventKind::Separation,
+                    criterion: None,
+                    detail: Some(format!("from `{}` at the start of its phase {phase}", mission.vehicles[parent].name)),
+                };
+                sink.event(&ev)?;
+                summary.events.push(ev);
+                s
+            }
+        };
+        let fin = fly(mission, vi, start, sink, &mut summary, &mut separations)?;
+        finals[vi] = Some(fin);
+    }
+    summary.finals = mission
+        .vehicles
+        .iter()
+        .zip(finals)
+        .map(|(v, f)| (v.name.clone(), f.expect("every vehicle is flown once")))
+        .collect();
+    Ok(summary)
+}
+
+/// Vehicles in an order where every parent flies before the vehicles separating from it.
+fn flight_order(mission: &Mission) -> Vec<usize> {
+    let n = mission.vehicles.len();
+    let mut order = Vec::with_capacity(n);
+    let mut placed = vec![false; n];
+    while order.len() < n {
+        let before = order.len();
+        for (i, v) in mission.vehicles.iter().enumerate() {
+            if placed[i] {
+                continue;
+            }
+            let ready = match v.initial {
+                super::InitialState::FromVehicle { vehicle, .. } => placed[vehicle],
+                _ => true,
+            };
+            if ready {
+                placed[i] = true;
+                order.push(i);
+            }
+        }
+        if order.len() == before {
+            // A separation cycle: fly the rest in deck order; the missing parent state is
+            // reported as SeparationNotReached.
+            order.extend((0..n).filter(|i| !placed[*i]));
+            break;
+        }
+    }
+    order
+}
+
+struct RepeatFrame {
+    start: u32,
+    through: u32,
+    done: u32,
+    count: u32,
+}
+
+/// Fly one vehicle from `start` through its phases.
+fn fly(
+    mission: &Mission,
+    vi: usize,
+    start: Separation,
+    sink: &mut dyn Sink,
+    summary: &mut RunSummary,
+    separations: &mut Vec<((usize, u32), Separation)>,
+) -> Result<VehicleFinal, RunError> {
+    let vehicle = &mission.vehicles[vi];
+    let name = vehicle.name.as_str();
+    let (mut t, r0, v0) = start;
+    let mut y = [r0.x, r0.y, r0.z, v0.x, v0.y, v0.z];
+    let mut mass = vehicle.mass_kg;
+    let mut phase_id = vehicle.first_phase;
+    let mut changes = 0u32;
+    let mut repeats: Vec<RepeatFrame> = Vec::new();
+    let emit = |sink: &mut dyn Sink, summary: &mut RunSummary, ev: PhaseEventRecord| -> Result<(), RunError> {
+        sink.event(&ev)?;
+        summary.events.push(ev);
+        Ok(())
+    };
+    loop {
+        let phase = mission.phase(phase_id).expect("phase ids are validated at load");
+        if let Some(r) = phase.repeat {
+            if repeats.last().is_none_or(|f| f.start != phase.id) {
+                repeats.push(RepeatFrame { start: phase.id, through: r.through, done: 1, count: r.count });
+            }
+        }
+        if let Some(change) = phase.mass_change {
+            let before = mass;
+            mass = match change {
+                MassChange::SetKg(m) => m,
+                MassChange::JettisonKg(dm) => {
+                    if dm >= mass {
+                        return Err(RunError::MassExhausted {
+                            vehicle: name.into(),
+                            phase: phase.id,
+                            mass_kg: mass,
+                            jettison_kg: dm,
+                        });
+                    }
+                    mass - dm
+                }
+            };
+            let ev = PhaseEventRecord {
+                t_s: t,
+                vehicle: name.into(),
+                phase: phase.id,
+                kind: PhaseEventKind::Jettison,
+                criterion: None,
+                detail: Some(format!("mass {before} kg -> {mass} kg")),
+            };
+            emit(sink, summary, ev)?;
+        }
+        separations.push(((vi, phase.id), (t, Vector3::new(y[0], y[1], y[2]), Vector3::new(y[3], y[4], y[5]))));
+        emit(
+            sink,
+            summary,
+            PhaseEventRecord {
+                t_s: t,
+                vehicle: name.into(),
+                phase: phase.id,
+                kind: PhaseEventKind::PhaseStart,
+                criterion: None,
+                detail: None,
+            },
+        )?;
+        let ended = fly_phase(mission, vehicle, phase, &mut t, &mut y, mass, sink, summary)?;
+        let text = ended.iter().map(|&i| phase.criteria_text[i].clone()).collect::<Vec<_>>().join("; ");
+        let next = next_phase(phase, &mut repeats);
+        let detail = next.map(|n| format!("next phase {n}"));
+        emit(
+            sink,
+            summary,
+            PhaseEventRecord {
+                t_s: t,
+                vehicle: name.into(),
+                phase: phase.id,
+                kind: PhaseEventKind::PhaseEnd,
+                criterion: Some(text),
+                detail,
+            },
+        )?;
+        let Some(next) = next else {
+            let derived = sample_at(mission, vehicle, phase, t, t, &y, mass)?;
+            sink.print_point(&PrintPoint { vehicle: name, phase: phase.id, d: &derived })?;
+            emit(
+                sink,
+                summary,
+                PhaseEventRecord {
+                    t_s: t,
+                    vehicle: name.into(),
+                    phase: phase.id,
+                    kind: PhaseEventKind::RunEnd,
+                    criterion: None,
+                    detail: None,
+                },
+            )?;
+            return Ok(VehicleFinal {
+                t_s: t,
+                r_m: [y[0], y[1], y[2]],
+                v_m_s: [y[3], y[4], y[5]],
+                mass_kg: mass,
+                phase: phase.id,
+            });
+        };
+        changes += 1;
+        if changes > mission.max_phase_changes {
+            return Err(RunError::EndlessLoop { vehicle: name.into(), changes, phase: phase.id });
+        }
+        phase_id = next;
+    }
+}
+
+/// The phase after `phase`, honouring repeat series.
+fn next_phase(phase: &Phase, repeats: &mut Vec<RepeatFrame>) -> Option<u32> {
+    while let Some(top) = repeats.last_mut() {
+        if top.through != phase.id {
+            break;
+        }
+        if top.done < top.count {
+            top.done += 1;
+            return Some(top.start);
+        }
+        repeats.pop();
+    }
+    phase.next
+}
+
+fn sample_at(
+    mission: &Mission,
+    vehicle: &super::Vehicle,
+    phase: &Phase,
+    t: f64,
+    t0: f64,
+    y: &[f64],
+    mass: f64,
+) -> Result<Derived, RunError> {
+    let forces = build_forces(&phase.forces, &mission.body).map_err(|source| RunError::Model {
+        vehicle: vehicle.name.clone(),
+        phase: phase.id,
+        t_s: t,
+        source,
+    })?;
+    let mut sys = PointMass3Dof::new(&mission.body, &forces, mass, vehicle.cd * vehicle.area_m2);
+    let s = sys.sample(t, t0, y);
+    Ok(Derived::new(&s, &mission.body))
+}
+
+/// Time at which a clock criterion is met, if it is a clock criterion.
+fn clock_target(c: &Criterion, t0: f64) -> Option<f64> {
+    match c.var {
+        Var::TimeS => Some(c.value),
+        Var::TimeMin => Some(c.value * 60.0),
+        Var::PhaseTimeS => Some(t0 + c.value),
+        _ => None,
+    }
+}
+
+/// Fly one phase from (`t`, `y`); on return they hold the state at the phase end. Returns the
+/// indices of the criteria that fired (several when they tie).
+#[allow(clippy::too_many_arguments)]
+fn fly_phase(
+    mission: &Mission,
+    vehicle: &super::Vehicle,
+    phase: &Phase,
+    t: &mut f64,
+    y: &mut [f64; 6],
+    mass: f64,
+    sink: &mut dyn Sink,
+    summary: &mut RunSummary,
+) -> Result<Vec<usize>, RunError> {
+    let name = vehicle.name.as_str();
+    let t0 = *t;
+    let model_err =
+        |t_s: f64, source: DynamicsError| RunError::Model { vehicle: name.into(), phase: phase.id, t_s, source };
+    let num_err =
+        |t_s: f64, source: IntegrateError| RunError::Numerical { vehicle: name.into(), phase: phase.id, t_s, source };
+    let forces = build_forces(&phase.forces, &mission.body).map_err(|e| model_err(t0, e))?;
+    let mut sys = PointMass3Dof::new(&mission.body, &forces, mass, vehicle.cd * vehicle.area_m2);
+    let derive = |sys: &mut PointMass3Dof, tt: f64, yy: &[f64]| Derived::new(&sys.sample(tt, t0, yy), &mission.body);
+
+    let d0 = derive(&mut sys, t0, y);
+    sink.print_point(&PrintPoint { vehicle: name, phase: phase.id, d: &d0 })?;
+    let n = phase.criteria.len();
+    let g_start: Vec<f64> = phase.criteria.iter().map(|c| c.g(c.var.eval(&d0))).collect();
+    let at_start: Vec<usize> = (0..n).filter(|&i| phase.criteria[i].fires_at_start(g_start[i])).collect();
+    if !at_start.is_empty() {
+        return Ok(at_start);
+    }
+    // Direction of integration: backwards only when a clock criterion lies in the past.
+    let targets: Vec<Option<f64>> = phase.criteria.iter().map(|c| clock_target(c, t0)).collect();
+    let dir = if targets.iter().flatten().any(|&tt| tt > t0) || targets.iter().flatten().all(|&tt| tt >= t0) {
+        1.0
+    } else {
+        -1.0
+    };
+    let mut integ = Integrator::new(phase.method, phase.step, 6).map_err(|e| num_err(t0, e))?;
+    integ.start(&mut sys, t0, y).map_err(|e| num_err(t0, e))?;
+    let mut g_prev = g_start.clone();
+    let mut next_print = phase.print_interval_s.map(|dt| t0 + dir * dt);
+    let mut k_print = 1u64;
+    let mut buf = [0.0; 6];
+    let horizon = dir * f64::MAX;
+    loop {
+        let mut t_limit = horizon;
+        for tt in targets.iter().flatten() {
+            if (tt - integ.t()) * dir > 0.0 && (tt - t_limit) * dir < 0.0 {
+                t_limit = *tt;
+            }
+        }
+        if let Some(tp) = next_print {
+            if (tp - t_limit) * dir < 0.0 {
+                t_limit = tp;
+            }
+        }
+        let outcome = integ.step(&mut sys, t_limit).map_err(|e| num_err(integ.t(), e))?;
+        if let Some(e) = sys.fault.take() {
+            return Err(model_err(integ.t(), e));
+        }
+        let (ta, tb) = (integ.t_prev(), integ.t());
+        // Non-clock criteria: sample at the step end and at the maximum check interval inside.
+        let mut earliest: Option<(f64, Vec<usize>)> = None;
+        let d_end = derive(&mut sys, tb, integ.y());
+        let g_end: Vec<f64> = phase.criteria.iter().map(|c| c.g(c.var.eval(&d_end))).collect();
+        let span = (tb - ta).abs();
+        let subs =
+            if span > phase.max_check_interval_s { (span / phase.max_check_interval_s).ceil() as usize } else { 1 };
+        for (i, c) in phase.criteria.iter().enumerate() {
+            if targets[i].is_some() {
+                continue;
+            }
+            let (mut sa, mut ga) = (ta, g_prev[i]);
+            let mut bracket = None;
+            for k in 1..=subs {
+                let (sb, gb) = if k == subs {
+                    (tb, g_end[i])
+                } else {
+                    let s = ta + (tb - ta) * (k as f64 / subs as f64);
+                    integ.interpolate(s, &mut buf);
+                    (s, c.g(c.var.eval(&derive(&mut sys, s, &buf))))
+                };
+                if c.fires_between(ga, gb, g_start[i]) {
+                    bracket = Some((sa, ga, sb, gb));
+                    break;
+                }
+                (sa, ga) = (sb, gb);
+            }
+            let Some((a, ga, b, gb)) = bracket else { continue };
+            let root = locate_crossing(&mut integ, &mut sys, c, phase.event_tol_s, (a, ga, b, gb), &derive)
+                .map_err(|e| num_err(b, e))?;
+            match &mut earliest {
+                Some((te, idx)) if ((root - *te) * dir).abs() <= phase.event_tol_s => idx.push(i),
+                Some((te, idx)) if (root - *te) * dir < 0.0 => {
+                    *te = root;
+                    *idx = vec![i];
+                }
+                None => earliest = Some((root, vec![i])),
+                _ => {}
+            }
+        }
+        if let Some((te, fired)) = earliest {
+            // A clock criterion landing at the same instant ties with the located one.
+            let mut fired = fired;
+            for (i, tt) in targets.iter().enumerate() {
+                if let Some(tt) = tt {
+                    if (tt - te).abs() <= phase.event_tol_s {
+                        fired.push(i);
+                    }
+                }
+            }
+            fired.sort_unstable();
+            if te != tb {
+                integ.truncate_last_step(&mut sys, te).map_err(|e| num_err(te, e))?;
+            }
+            finish_step(summary, &integ);
+            *t = integ.t();
+            y.copy_from_slice(integ.y());
+            return Ok(fired);
+        }
+        let at_limit = matches!(outcome, StepOutcome::ReachedLimit) || tb == t_limit;
+        if at_limit {
+            let fired: Vec<usize> =
+                targets.iter().enumerate().filter(|(_, tt)| **tt == Some(tb)).map(|(i, _)| i).collect();
+            if !fired.is_empty() {
+                finish_step(summary, &integ);
+                *t = tb;
+                y.copy_from_slice(integ.y());
+                return Ok(fired);
+            }
+            if next_print == Some(tb) {
+                sink.print_point(&PrintPoint { vehicle: name, phase: phase.id, d: &d_end })?;
+                k_print += 1;
+                next_print = phase.print_interval_s.map(|dt| t0 + dir * dt * k_print as f64);
+            }
+        }
+        g_prev = g_end;
+    }
+}
+
+fn finish_step(summary: &mut RunSummary, integ: &Integrator) {
+    let s = integ.stats();
+    summary.rhs_evaluations += s.rhs_evaluations;
+    summary.steps += s.accepted_steps;
+}
+
+/// Locate the first instant in the bracket where `c` is satisfied, evaluating the criterion on
+/// the integrator's exact state at each trial time (a re-taken step for one-step methods, the
+/// method's own interpolating polynomial for multistep methods).
+fn locate_crossing(
+    integ: &mut Integrator,
+    sys: &mut PointMass3Dof,
+    c: &Criterion,
+    tol: f64,
+    (a, ga, b, gb): (f64, f64, f64, f64),
+    derive: &impl Fn(&mut PointMass3Dof, f64, &[f64]) -> Derived,
+) -> Result<f64, IntegrateError> {
+    let mut buf = [0.0; 6];
+    let (t_prev, t_end) = (integ.t_prev(), integ.t());
+    let mut g_exact = |tt: f64| -> Result<f64, IntegrateError> {
+        integ.state_at(sys, tt, &mut buf)?;
+        Ok(c.g(c.var.eval(&derive(sys, tt, &buf))))
+    };
+    // The bracket ends came from the interpolant; confirm them on the exact state.
+    let ga_x = if a == t_prev { ga } else { g_exact(a)? };
+    let gb_x = if b == t_end { gb } else { g_exact(b)? };
+    let (a, ga, b, gb) =
+        if ga_x.signum() != gb_x.signum() || gb_x == 0.0 { (a, ga_x, b, gb_x) } else { (a, ga, b, gb) };
+    illinois(a, ga, b, gb, tol, g_exact)
+}

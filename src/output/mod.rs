@@ -1,0 +1,42 @@
+//! Output sinks: `trajectory.csv`, the fixed-width text print, and `summary.json` (the
+//! contract in ARCHITECTURE.md). Sinks receive print points and phase events from the run
+//! loop; they do not compute anything the symbol table cannot.
+
+mod csv;
+mod print;
+mod summary;
+
+pub use self::csv::CsvSink;
+pub use print::TextPrint;
+pub use summary::write_summary;
+
+use crate::mission::run::PrintPoint;
+use crate::mission::{PhaseEventRecord, Sink};
+
+/// Several sinks fed in order.
+#[derive(Default)]
+pub struct FanOut<'a> {
+    sinks: Vec<&'a mut dyn Sink>,
+}
+
+impl<'a> FanOut<'a> {
+    /// An empty fan-out.
+    pub fn new() -> Self {
+        FanOut { sinks: Vec::new() }
+    }
+
+    /// Add a sink.
+    pub fn push(&mut self, s: &'a mut dyn Sink) {
+        self.sinks.push(s);
+    }
+}
+
+impl Sink for FanOut<'_> {
+    fn print_point(&mut self, p: &PrintPoint) -> std::io::Result<()> {
+        self.sinks.iter_mut().try_for_each(|s| s.print_point(p))
+    }
+
+    fn event(&mut self, e: &PhaseEventRecord) -> std::io::Result<()> {
+        self.sinks.iter_mut().try_for_each(|s| s.event(e))
+    }
+}

@@ -1,0 +1,110 @@
+//! The resolved configuration of a phase: every setting filled in, defaults and superseding
+//! already applied by the deck loader.
+
+use super::Criterion;
+use crate::integrate::{Method, StepControl};
+use serde::Serialize;
+
+/// Central-body gravity model of a phase.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum GravityConfig {
+    /// Point mass μ/r².
+    Point,
+    /// Zonal harmonics J2, J3, J4 (unnormalised) about the body's z axis, with reference
+    /// radius `r_ref_m`.
+    Zonal {
+        /// J2, J3, J4 (dimensionless; 0 to omit a term).
+        j: [f64; 3],
+        /// Reference radius of the coefficients, m.
+        r_ref_m: f64,
+    },
+    /// Fully normalised spherical harmonics from a named embedded field or an ICGEM file; μ and
+    /// the reference radius are the field's own.
+    Harmonics {
+        /// "egm96", "jgm3", "eigen6s", or a path to an ICGEM `.gfc` file.
+        field: String,
+        /// Maximum degree used.
+        degree: usize,
+        /// Maximum order used (≤ degree).
+        order: usize,
+    },
+}
+
+/// Atmosphere used for drag in a phase.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct AtmosphereConfig {
+    /// Model name: "exponential", "us1962", "us1976", "ardc1959".
+    pub model: String,
+    /// Exponential model: density at the reference altitude, kg/m³.
+    pub rho0_kg_m3: f64,
+    /// Exponential model: scale height, m.
+    pub scale_height_m: f64,
+    /// Exponential model: reference altitude, m.
+    pub ref_alt_m: f64,
+}
+
+/// The forces acting during a phase.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ForceConfig {
+    /// Central-body gravity.
+    pub gravity: GravityConfig,
+    /// Aerodynamic drag with the vehicle's constant Cd and reference area.
+    pub drag: bool,
+    /// Whether the atmosphere co-rotates with the central body (drag uses v − ω×r).
+    pub corotating_atmosphere: bool,
+    /// The atmosphere (used when `drag` is on, and for air data outputs).
+    pub atmosphere: AtmosphereConfig,
+}
+
+/// A mass change applied at the start of a phase (before its first step).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum MassChange {
+    /// Set the mass to this value, kg.
+    SetKg(f64),
+    /// Drop this much mass (stage or fairing jettison), kg.
+    JettisonKg(f64),
+}
+
+/// A repeat series: after phase `through` ends, go back to the phase that declares the repeat,
+/// until the series has run `count` times in all.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub struct Repeat {
+    /// Total number of executions of the series (≥ 1).
+    pub count: u32,
+    /// Id of the last phase of the series.
+    pub through: u32,
+}
+
+/// One phase, fully resolved.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Phase {
+    /// Numeric id (phases run in ascending id order unless `next` says otherwise).
+    pub id: u32,
+    /// Index of the vehicle in `Mission::vehicles`.
+    pub vehicle: usize,
+    /// Integration method.
+    pub method: Method,
+    /// Step control.
+    pub step: StepControl,
+    /// Print interval, s; `None` prints only at phase boundaries.
+    pub print_interval_s: Option<f64>,
+    /// Termination criteria (1 to 4); the earliest to fire ends the phase.
+    #[serde(skip)]
+    pub criteria: Vec<Criterion>,
+    /// Criteria as text, for the header print.
+    pub criteria_text: Vec<String>,
+    /// Mass change at phase start.
+    pub mass_change: Option<MassChange>,
+    /// The phase that follows; `None` ends the vehicle's flight.
+    pub next: Option<u32>,
+    /// Forces.
+    pub forces: ForceConfig,
+    /// Time tolerance for locating criteria crossings, s.
+    pub event_tol_s: f64,
+    /// Criteria are sampled at least this often inside a step so short excursions are caught, s.
+    pub max_check_interval_s: f64,
+    /// Repeat series starting at this phase.
+    pub repeat: Option<Repeat>,
+}

@@ -1,0 +1,201 @@
+//! What the symbol table evaluates from: the state at one instant, and the quantities derived
+//! from it once (geodetic position, Earth-relative velocity, osculating elements).
+
+use super::elements::{self, Elements};
+use crate::body::CentralBody;
+use crate::frame::geodetic::{body_fixed_to_geodetic, Geodetic};
+use crate::frame::ned_from_earth_fixed;
+use nalgebra::Vector3;
+
+/// Ambient air at the vehicle (all zero when there is no atmosphere).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Air {
+    /// Temperature, K.
+    pub temperature_k: f64,
+    /// Static pressure, Pa.
+    pub pressure_pa: f64,
+    /// Density, kg/m³.
+    pub density_kg_m3: f64,
+    /// Speed of sound, m/s.
+    pub speed_of_sound_m_s: f64,
+}
+
+/// The state of one vehicle at one instant, plus what the force models computed there.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample {
+    /// Time since the mission epoch, s.
+    pub t_s: f64,
+    /// Time at which the current phase started, s since the epoch.
+    pub t_phase_start_s: f64,
+    /// Position in the integration frame, m.
+    pub r_m: Vector3<f64>,
+    /// Velocity in the integration frame, m/s.
+    pub v_m_s: Vector3<f64>,
+    /// Mass, kg.
+    pub mass_kg: f64,
+    /// Ambient air.
+    pub air: Air,
+    /// True airspeed (relative to the co-rotating air plus wind), m/s.
+    pub airspeed_m_s: f64,
+    /// Magnitude of the drag acceleration, m/s².
+    pub drag_accel_m_s2: f64,
+    /// Magnitude of the gravitational acceleration, m/s².
+    pub grav_accel_m_s2: f64,
+}
+
+impl Sample {
+    /// A sample with only the kinematic state set (no air, no force magnitudes).
+    pub fn kinematic(t_s: f64, t_phase_start_s: f64, r_m: Vector3<f64>, v_m_s: Vector3<f64>, mass_kg: f64) -> Self {
+        Sample {
+            t_s,
+            t_phase_start_s,
+            r_m,
+            v_m_s,
+            mass_kg,
+            air: Air::default(),
+            airspeed_m_s: 0.0,
+            drag_accel_m_s2: 0.0,
+            grav_accel_m_s2: 0.0,
+        }
+    }
+
+    /// Mach number, or 0 where the speed of sound is 0 (no air).
+    pub fn mach(&self) -> f64 {
+        if self.air.speed_of_sound_m_s > 0.0 {
+            self.airspeed_m_s / self.air.speed_of_sound_m_s
+        } else {
+            0.0
+        }
+    }
+}
+
+/// Quantities shared by many variables, computed once per sample.
+#[derive(Debug, Clone, Copy)]
+pub struct Derived {
+    /// The sample these were derived from.
+    pub s: Sample,
+    /// |r|, m.
+    pub r_m: f64,
+    /// |v|, m/s.
+    pub v_m_s: f64,
+    /// Speed relative to the rotating body, m/s.
+    pub v_rel_m_s: f64,
+    /// Geodetic coordinates.
+    pub geo: Geodetic,
+    /// Geocentric latitude, rad.
+    pub lat_gc_rad: f64,
+    /// Earth-relative velocity in local geodetic North-East-Down, m/s.
+    pub v_ned_m_s: Vector3<f64>,
+    /// Inertial flight-path angle (geocentric horizontal), rad.
+    pub fpa_rad: f64,
+    /// Earth-relative flight-path angle (geodetic horizontal), rad.
+    pub fpa_rel_rad: f64,
+    /// Inertial azimuth, rad in [0, 2π).
+    pub az_rad: f64,
+    /// Earth-relative azimuth, rad in [0, 2π).
+    pub az_rel_rad: f64,
+    /// ṙ, m/s.
+    pub rdot_m_s: f64,
+    /// Osculating elements about the central body.
+    pub el: Elements,
+    /// Apoapsis altitude above the equatorial radius, m (inf when unbound).
+    pub apo_alt_m: f64,
+    /// Periapsis altitude above the equatorial radius, m.
+    pub peri_alt_m: f64,
+    /// Keplerian period, s (inf when unbound).
+    pub period_s: f64,
+    /// Specific energy, J/kg.
+    pub energy_j_kg: f64,
+    /// Specific angular momentum magnitude, m²/s.
+    pub h_m2_s: f64,
+}
+
+impl Derived {
+    /// Derive the shared quantities of `s` about `body`.
+    pub fn new(s: &Sample, body: &CentralBody) -> Self {
+        let r = s.r_m;
+        let v = s.v_m_s;
+        let r_m = r.norm();
+        let v_m_s = v.norm();
+        let mu = body.mu_m3_s2;
+        let r_bf = body.rotation.to_body_fixed(s.t_s, &r);
+        let geo = body_fixed_to_geodetic(&r_bf, &body.ellipsoid);
+        let v_rel_inertial = body.relative_velocity(&r, &v);
+        let v_rel_bf = body.rotation.to_body_fixed(s.t_s, &v_rel_inertial);
+        let ned = *ned_from_earth_fixed(geo.lat_rad, geo.lon_rad).matrix();
+        let v_ned = ned * v_rel_bf;
+        // Inertial velocity in the same local frame, for the inertial azimuth.
+        let v_inertial_ned = ned * body.rotation.to_body_fixed(s.t_s, &v);
+        let rdot = r.dot(&v) / r_m;
+        let fpa_rad = (rdot / v_m_s.max(f64::MIN_POSITIVE)).clamp(-1.0, 1.0).asin();
+        let v_rel_m_s = v_rel_inertial.norm();
+        let fpa_rel_rad = (-v_ned.z).atan2(v_ned.x.hypot(v_ned.y));
+        let az = |n: f64, e: f64| e.atan2(n).rem_euclid(std::f64::consts::TAU);
+        let el = elements::from_state(&r, &v, mu);
+        let energy = 0.5 * v_m_s * v_m_s - mu / r_m;
+        let bound = el.ecc < 1.0 && el.sma_m > 0.0;
+        let apo_alt_m = if bound { el.sma_m * (1.0 + el.ecc) - body.ellipsoid.a_m } else { f64::INFINITY };
+        let h2 = r.cross(&v).norm_squared();
+        let peri_radius = h2 / (mu * (1.0 + el.ecc));
+        let period_s = if bound { std::f64::consts::TAU * (el.sma_m.powi(3) / mu).sqrt() } else { f64::INFINITY };
+        Derived {
+            s: *s,
+            r_m,
+            v_m_s,
+            v_rel_m_s,
+            geo,
+            lat_gc_rad: (r.z / r_m).clamp(-1.0, 1.0).asin(),
+            v_ned_m_s: v_ned,
+            fpa_rad,
+            fpa_rel_rad,
+            az_rad: az(v_inertial_ned.x, v_inertial_ned.y),
+            az_rel_rad: az(v_ned.x, v_ned.y),
+            rdot_m_s: rdot,
+            el,
+            apo_alt_m,
+            peri_alt_m: peri_radius - body.ellipsoid.a_m,
+            period_s,
+            energy_j_kg: energy,
+            h_m2_s: r.cross(&v).norm(),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::vars::Var;
+
+    /// A circular equatorial orbit has known closed-form values for every orbital variable.
+    #[test]
+    fn circular_equatorial_closed_form() {
+        let body = CentralBody::earth_wgs84();
+        let r = 7_000_000.0;
+        let v = (body.mu_m3_s2 / r).sqrt();
+        let s = Sample::kinematic(0.0, 0.0, Vector3::new(r, 0.0, 0.0), Vector3::new(0.0, v, 0.0), 100.0);
+        let d = Derived::new(&s, &body);
+        let get = |var: Var| var.eval(&d);
+        assert!((get(Var::Fpa)).abs() < 1e-12);
+        assert!((get(Var::Azimuth) - 90.0).abs() < 1e-9);
+        assert!((get(Var::Sma) - r).abs() < 1e-6);
+        assert!(get(Var::Ecc) < 1e-12);
+        assert!((get(Var::Alt) - (r - body.ellipsoid.a_m)).abs() < 1e-6);
+        assert!((get(Var::SpeedRel) - (v - body.rotation.rate_rad_s * r)).abs() < 1e-9);
+        assert!((get(Var::Energy) + body.mu_m3_s2 / (2.0 * r)).abs() < 1e-6);
+        let period = std::f64::consts::TAU * (r.powi(3) / body.mu_m3_s2).sqrt();
+        assert!((get(Var::Period) - period).abs() < 1e-9);
+    }
+
+    /// Every name parses back to its variable, and names are unique.
+    #[test]
+    fn names_unique_and_parse() {
+        let mut seen = std::collections::HashSet::new();
+        for v in Var::ALL {
+            assert!(seen.insert(v.name()), "duplicate {}", v.name());
+            assert_eq!(v.name().parse::<Var>().unwrap(), *v);
+            assert!(!v.doc().is_empty() && !v.unit().is_empty());
+        }
+        let err = "alt_kmm".parse::<Var>().unwrap_err();
+        assert!(err.to_string().contains("did you mean") && err.to_string().contains("`alt_km`"), "{err}");
+    }
+}
