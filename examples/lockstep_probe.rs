@@ -2,7 +2,9 @@
 //! interop test (`tests/python/test_ros_interop.py`) until `mats run DECK --ros` replaces it:
 //! a handshake, then `--count` periodic queries with synthetic states, printing one JSON line
 //! per exchange on stdout (the decoded command, whether it validates, the wall time waited)
-//! and a summary line with the link's counters.
+//! and a summary line with the link's counters. With `--telemetry` it also publishes, as the
+//! engine does at an interrupt, `/clock` and the vehicle's state (state, odom, /tf, and the
+//! launch-site frame on /tf_static) before each query, and RUN_START / RUN_END events.
 //!
 //! Query `seq` (1-based) carries: t = 0.5·seq s, phase 10, position (R + 1000·seq m, 0, 0),
 //! velocity (0, 7000 + seq, 0) m/s, attitude = rotation of 0.01·seq rad about body y, body
@@ -15,9 +17,12 @@
 use clap::Parser;
 use mats::body::CentralBody;
 use mats::cosim::{AttitudeCommand, GuidanceLink, GuidanceQuery, InterruptKind, LinkAnswer, PhaseRequest};
-use mats::ros::{RosConfig, RosNode};
+use mats::interface::builtin_interfaces::Time;
+use mats::interface::mats_msgs::{PhaseEvent, VehicleState};
+use mats::interface::std_msgs::Header;
+use mats::ros::{fill_vehicle_state, RosConfig, RosNode, StateInput};
 use mats::vars::{Derived, Sample};
-use nalgebra::{UnitQuaternion, Vector3};
+use nalgebra::{Rotation3, UnitQuaternion, Vector3};
 use serde_json::json;
 use std::time::Instant;
 
@@ -51,6 +56,22 @@ struct Args {
     /// Stop at the first query that is not answered.
     #[arg(long)]
     stop_on_failure: bool,
+    /// Publish clock, state, odom, tf and events too.
+    #[arg(long)]
+    telemetry: bool,
+}
+
+fn event(vehicle: &str, t_s: f64, kind: u8) -> anyhow::Result<PhaseEvent> {
+    let stamp = Time::from_nanos((t_s * 1e9).round() as i64)?;
+    Ok(PhaseEvent {
+        header: Header { stamp, frame_id: "j2000".into() },
+        vehicle: vehicle.into(),
+        phase: 10,
+        next_phase: 10,
+        kind,
+        criterion: String::new(),
+        detail: "lockstep probe".into(),
+    })
 }
 
 fn command_json(c: &mats::cosim::Command) -> serde_json::Value {
@@ -106,6 +127,11 @@ fn main() -> anyhow::Result<()> {
         Derived::new(&Sample::kinematic(0.5 * seq as f64, 0.0, r, v, 1000.0), &body)
     };
     let mut failures = 0u64;
+    let mut wire_state = VehicleState::default();
+    if args.telemetry {
+        node.add_vehicle(&args.vehicle)?;
+        node.publish_event(&event(&args.vehicle, 0.0, PhaseEvent::RUN_START)?)?;
+    }
     for seq in 0..=args.count {
         let d = state(seq);
         let q = GuidanceQuery {
@@ -118,6 +144,21 @@ fn main() -> anyhow::Result<()> {
             body_rates_rad_s: Vector3::new(0.0, 0.001 * seq as f64, 0.0),
             sensed_accel_body_m_s2: Vector3::new(20.0, 0.0, 0.0),
         };
+        if args.telemetry {
+            let input = StateInput {
+                vehicle: q.vehicle,
+                phase: q.phase,
+                d: &d,
+                attitude: q.attitude,
+                body_rates_rad_s: q.body_rates_rad_s,
+                sensed_accel_body_m_s2: q.sensed_accel_body_m_s2,
+            };
+            fill_vehicle_state(&mut wire_state, &input, "j2000", &format!("T+{:.3} s", d.s.t_s))?;
+            let m = body.rotation.inertial_to_body(d.s.t_s);
+            let inertial_to_ecef = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(m));
+            node.publish_clock(d.s.t_s)?;
+            node.publish_state(&wire_state, Some(&inertial_to_ecef))?;
+        }
         let timeout = if seq == 0 { args.handshake_timeout_s } else { args.timeout_s };
         let t0 = Instant::now();
         let a = link.exchange(&q, timeout)?;
@@ -146,6 +187,11 @@ fn main() -> anyhow::Result<()> {
         if failures > 0 && args.stop_on_failure {
             break;
         }
+    }
+    if args.telemetry {
+        node.publish_event(&event(&args.vehicle, 0.5 * args.count as f64, PhaseEvent::RUN_END)?)?;
+        // Let reliable readers fetch the last samples before the participant goes away.
+        std::thread::sleep(std::time::Duration::from_millis(500));
     }
     let s = link.stats();
     println!(

@@ -18,6 +18,8 @@ pub mod dynamics;
 pub mod env;
 /// Frames and coordinate conversions.
 pub mod frame;
+/// Rust mirrors of the mats_msgs interface package and the standard ROS types, with CDR.
+pub mod interface;
 /// Numerical integrators driven step by step.
 pub mod integrate;
 /// Missions: configuration and the run loop.
@@ -28,6 +30,8 @@ pub mod nesc;
 pub mod output;
 /// Phases, criteria and event location.
 pub mod phase;
+/// MCAP recording and reading.
+pub mod record;
 /// Table interpolation, 1–4 dimensions.
 pub mod table;
 /// Epochs and time scales (hifitime at the edges).

@@ -1,14 +1,11 @@
-//! The `mats` command line: run, check and inspect mission decks.
+//! The `mats` command line: run, check and inspect mission decks and recordings.
 
-use anyhow::{Context, Result};
+mod cli;
+
+use anyhow::Result;
 use clap::{Parser, Subcommand};
-use mats::mission::run::PrintPoint;
-use mats::mission::{PhaseEventRecord, Sink};
-use mats::output::{write_summary, CsvSink, FanOut, TextPrint};
-use std::fs::File;
-use std::io::{BufWriter, IsTerminal, Write};
+use std::io::Write;
 use std::path::{Path, PathBuf};
-use std::time::{Duration, Instant};
 
 /// Mission analysis and trajectory simulation.
 #[derive(Parser)]
@@ -21,19 +18,7 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// Run a mission deck and write trajectory.csv, print.txt, summary.json into --out.
-    Run {
-        /// The mission deck (TOML).
-        deck: PathBuf,
-        /// Output directory [default: out/<deck stem>/].
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// Override any deck input by its path, e.g. --set phase.20.print_interval_s=1.
-        #[arg(long = "set", value_name = "PATH=VALUE")]
-        overrides: Vec<String>,
-        /// Do not show a progress bar.
-        #[arg(long)]
-        quiet: bool,
-    },
+    Run(cli::run::RunArgs),
     /// Validate a deck and print the header (the fully resolved inputs) without running.
     Check {
         /// The mission deck (TOML).
@@ -44,14 +29,24 @@ enum Command {
     },
     /// List the variables of the symbol table (name, unit, meaning).
     Vars,
+    /// Print environment model values (atmosphere, gravity, ephemeris) as CSV.
+    #[command(subcommand_required = false)]
+    Env(cli::env::EnvArgs),
+    /// Show a recording's topics, message counts, duration, attached deck and metadata.
+    Info(cli::bag::InfoArgs),
+    /// Compare two recordings per vehicle and variable; --tol makes it a pass/fail check.
+    Diff(cli::bag::DiffArgs),
 }
 
 fn main() {
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Run { deck, out, overrides, quiet } => run(&deck, out, &overrides, quiet),
+        Command::Run(args) => cli::run::main(args),
         Command::Check { deck, overrides } => check(&deck, &overrides),
         Command::Vars => vars(),
+        Command::Env(args) => cli::env::main(args),
+        Command::Info(args) => cli::bag::info(args),
+        Command::Diff(args) => cli::bag::diff(args),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");
@@ -71,81 +66,5 @@ fn vars() -> Result<()> {
 fn check(deck: &Path, overrides: &[String]) -> Result<()> {
     let mission = mats::deck::load_file(deck, overrides)?;
     print!("{}", mats::deck::header_print(&mission));
-    Ok(())
-}
-
-/// Shows a spinner with the simulation time once a run has lasted a second.
-struct Progress {
-    started: Instant,
-    bar: Option<indicatif::ProgressBar>,
-    enabled: bool,
-}
-
-impl Progress {
-    fn tick(&mut self, vehicle: &str, t_s: f64) {
-        if !self.enabled || self.started.elapsed() < Duration::from_secs(1) {
-            return;
-        }
-        let bar = self.bar.get_or_insert_with(|| {
-            let b = indicatif::ProgressBar::new_spinner();
-            b.enable_steady_tick(Duration::from_millis(200));
-            b
-        });
-        bar.set_message(format!("{vehicle}: t = {t_s:.1} s"));
-    }
-}
-
-impl Sink for Progress {
-    fn print_point(&mut self, p: &PrintPoint) -> std::io::Result<()> {
-        self.tick(p.vehicle, p.d.s.t_s);
-        Ok(())
-    }
-    fn event(&mut self, e: &PhaseEventRecord) -> std::io::Result<()> {
-        self.tick(&e.vehicle, e.t_s);
-        Ok(())
-    }
-}
-
-fn run(deck: &Path, out: Option<PathBuf>, overrides: &[String], quiet: bool) -> Result<()> {
-    let mission = mats::deck::load_file(deck, overrides)?;
-    let stem = deck.file_stem().map_or_else(|| "mission".into(), |s| s.to_string_lossy().into_owned());
-    let dir = out.unwrap_or_else(|| Path::new("out").join(&stem));
-    std::fs::create_dir_all(&dir).with_context(|| format!("creating output directory {}", dir.display()))?;
-    let create = |name: &str| -> Result<BufWriter<File>> {
-        let p = dir.join(name);
-        Ok(BufWriter::new(File::create(&p).with_context(|| format!("creating {}", p.display()))?))
-    };
-    let header = mats::deck::header_print(&mission);
-    create("header.txt")?.write_all(header.as_bytes())?;
-    let mut print_out = create("print.txt")?;
-    print_out.write_all(header.as_bytes())?;
-    writeln!(print_out)?;
-    let mut csv = CsvSink::new(create("trajectory.csv")?, &mission.output.csv_extra)?;
-    let mut print = TextPrint::new(print_out, &mission.output.print);
-    let mut progress =
-        Progress { started: Instant::now(), bar: None, enabled: !quiet && std::io::stderr().is_terminal() };
-    let result = {
-        let mut fan = FanOut::new();
-        fan.push(&mut csv);
-        fan.push(&mut print);
-        fan.push(&mut progress);
-        mats::mission::run(&mission, &mut fan)
-    };
-    if let Some(bar) = progress.bar.take() {
-        bar.finish_and_clear();
-    }
-    // Flush whatever was written, whether the run succeeded or not.
-    csv.finish().context("writing trajectory.csv")?;
-    print.finish().context("writing print.txt")?;
-    let summary = result
-        .with_context(|| format!("run of {} stopped; outputs so far are in {}", deck.display(), dir.display()))?;
-    write_summary(&mission, &summary, create("summary.json")?).context("writing summary.json")?;
-    for (name, f) in &summary.finals {
-        eprintln!(
-            "{name}: t = {} s, phase {}, r = [{:.3}, {:.3}, {:.3}] m, v = [{:.6}, {:.6}, {:.6}] m/s, mass {} kg",
-            f.t_s, f.phase, f.r_m[0], f.r_m[1], f.r_m[2], f.v_m_s[0], f.v_m_s[1], f.v_m_s[2], f.mass_kg
-        );
-    }
-    eprintln!("outputs in {} ({} steps, {} rhs evaluations)", dir.display(), summary.steps, summary.rhs_evaluations);
     Ok(())
 }

@@ -23,14 +23,24 @@ pub fn load_file(path: &Path, overrides: &[String]) -> Result<Mission, DeckError
     let text =
         std::fs::read_to_string(path).map_err(|source| DeckError::Read { path: path.display().to_string(), source })?;
     let file = path.file_name().map_or_else(|| path.display().to_string(), |f| f.to_string_lossy().into_owned());
-    load_str(&text, &file, overrides)
+    load_str_in(&text, &file, overrides, path.parent())
 }
 
 /// Load and validate deck text; `file` names it in error messages.
 pub fn load_str(text: &str, file: &str, overrides: &[String]) -> Result<Mission, DeckError> {
+    load_str_in(text, file, overrides, None)
+}
+
+/// Load deck text whose relative paths (SPK kernels) are relative to `base_dir`.
+pub fn load_str_in(
+    text: &str,
+    file: &str,
+    overrides: &[String],
+    base_dir: Option<&Path>,
+) -> Result<Mission, DeckError> {
     let text = overrides::apply(text, overrides)?;
     let input: schema::DeckInput = toml::from_str(&text).map_err(|e| resolve::syntax_error(&text, file, &e))?;
-    let mut mission = resolve::resolve(input, &text, file)?;
+    let mut mission = resolve::resolve(input, &text, file, base_dir)?;
     mission.deck_text = text;
     mission.overrides = overrides.to_vec();
     Ok(mission)

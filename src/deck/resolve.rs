@@ -9,7 +9,11 @@ use crate::env::gravity::ZonalSet;
 use crate::frame::{B1950Realisation, EarthRotation, InertialFrames};
 use crate::integrate::{Method, StepControl};
 use crate::mission::{InitialState, IntegrationFrame, Mission, OutputConfig, Vehicle};
-use crate::phase::{AtmosphereConfig, Criterion, CrossOp, ForceConfig, GravityConfig, MassChange, Phase, Repeat};
+use crate::env::ephemeris::Body;
+use crate::phase::{
+    AltitudeTable, AtmosphereConfig, AtmosphereTables, Criterion, CrossOp, ForceConfig, GravityConfig, MassChange, Phase,
+    Repeat, SrpConfig, WindConfig,
+};
 use crate::vars::elements::Elements;
 use crate::vars::{suggest, Var};
 use nalgebra::Vector3;
@@ -134,7 +138,7 @@ impl Ctx<'_> {
 }
 
 /// Resolve a parsed deck into a mission.
-pub fn resolve(input: DeckInput, text: &str, file: &str) -> Result<Mission, DeckError> {
+pub fn resolve(input: DeckInput, text: &str, file: &str, base_dir: Option<&std::path::Path>) -> Result<Mission, DeckError> {
     let cx = Ctx { text, file };
     let epoch =
         crate::time::parse_epoch(&input.mission.epoch).map_err(|e| cx.invalid(&["mission", "epoch"], e.to_string()))?;
@@ -185,6 +189,13 @@ pub fn resolve(input: DeckInput, text: &str, file: &str) -> Result<Mission, Deck
         max_phase_changes: input.mission.max_phase_changes.unwrap_or(100_000),
         deck_text: String::new(),
         overrides: Vec::new(),
+        spk_path: input.ephemeris.as_ref().and_then(|e| e.spk.as_ref()).map(|p| {
+            let p = std::path::PathBuf::from(p);
+            match base_dir {
+                Some(dir) if p.is_relative() && !p.exists() => dir.join(p),
+                _ => p,
+            }
+        }),
     })
 }
 
@@ -473,7 +484,11 @@ fn default_phase(vehicle: usize) -> Phase {
                 rho0_kg_m3: 1.225,
                 scale_height_m: 8_500.0,
                 ref_alt_m: 0.0,
+                tables: AtmosphereTables::default(),
             },
+            wind: WindConfig::None,
+            third_bodies: Vec::new(),
+            srp: None,
         },
         event_tol_s: 1e-9,
         max_check_interval_s: 60.0,
@@ -666,6 +681,37 @@ fn supersede(cx: &Ctx, key: &str, p: &PhaseInput, ph: &mut Phase, body: &Central
     if let Some(a) = &p.atmosphere {
         ph.forces.atmosphere = resolve_atmosphere(cx, key, a)?;
     }
+    if let Some(w) = &p.wind {
+        ph.forces.wind = resolve_wind(cx, key, w)?;
+    }
+    if let Some(bodies) = &p.third_bodies {
+        let mut out = Vec::with_capacity(bodies.len());
+        for (i, b) in bodies.iter().enumerate() {
+            let at = ["phase", key, "third_bodies", &i.to_string()].map(str::to_owned);
+            let at: Vec<&str> = at.iter().map(String::as_str).collect();
+            let body = Body::from_name(b).map_err(|e| cx.invalid(&at, e.to_string()))?;
+            if body == Body::Earth {
+                return Err(cx.invalid(&at, "the central body cannot also be a third body"));
+            }
+            if !out.contains(&body) {
+                out.push(body);
+            }
+        }
+        ph.forces.third_bodies = out;
+    }
+    if let Some(s) = &p.srp {
+        let path = |k: &'static str| ["phase", key, "srp", k];
+        let shadow = s.shadow.clone().unwrap_or_else(|| "conical".into());
+        if !["none", "cylindrical", "conical"].contains(&shadow.as_str()) {
+            return Err(cx.invalid(&path("shadow"), format!("unknown shadow model `{shadow}` (none, cylindrical, conical)")));
+        }
+        ph.forces.srp = Some(SrpConfig {
+            area_m2: cx.check(&path("area_m2"), s.area_m2, |x| x >= 0.0, "must not be negative")?,
+            cr: cx.check(&path("cr"), s.cr.unwrap_or(1.3), |x| (0.0..=2.5).contains(&x), "is outside [0, 2.5]")?,
+            shadow,
+            poynting_robertson: s.poynting_robertson.unwrap_or(false),
+        });
+    }
     Ok(())
 }
 
@@ -763,7 +809,15 @@ fn resolve_atmosphere(cx: &Ctx, key: &str, a: &AtmosphereInput) -> Result<Atmosp
             format!("rho0_kg_m3 / scale_height_m / ref_alt_m apply only to the exponential model, not `{}`", a.model),
         ));
     }
+    let table = |name: &'static str, t: &Option<AltitudeTable>| altitude_table(cx, &["phase", key, "atmosphere", name], t);
+    let tables = AtmosphereTables {
+        temperature_k: table("temperature_k", &a.temperature_k)?,
+        pressure_pa: table("pressure_pa", &a.pressure_pa)?,
+        density_kg_m3: table("density_kg_m3", &a.density_kg_m3)?,
+        speed_of_sound_m_s: table("speed_of_sound_m_s", &a.speed_of_sound_m_s)?,
+    };
     Ok(AtmosphereConfig {
+        tables,
         model: a.model.clone(),
         rho0_kg_m3: cx.check(
             &path("rho0_kg_m3"),
@@ -779,4 +833,34 @@ fn resolve_atmosphere(cx: &Ctx, key: &str, a: &AtmosphereInput) -> Result<Atmosp
         )?,
         ref_alt_m: cx.check(&path("ref_alt_m"), a.ref_alt_m.unwrap_or(0.0), |_| true, "")?,
     })
+}
+
+/// Check a table whose single argument must be geometric altitude `alt_m`.
+fn altitude_table(cx: &Ctx, path: &[&str], t: &Option<AltitudeTable>) -> Result<Option<AltitudeTable>, DeckError> {
+    let Some(spec) = t else { return Ok(None) };
+    if spec.args.len() != 1 || spec.args[0] != "alt_m" {
+        return Err(cx.invalid(path, format!("an altitude profile takes one argument, args = [\"alt_m\"], not {:?}", spec.args)));
+    }
+    crate::table::Table::from_spec(spec).map_err(|e| cx.invalid(path, e.to_string()))?;
+    Ok(Some(spec.clone()))
+}
+
+fn resolve_wind(cx: &Ctx, key: &str, w: &WindInput) -> Result<WindConfig, DeckError> {
+    let path = |k: &'static str| ["phase", key, "wind", k];
+    let tables = w.north_m_s.is_some() || w.east_m_s.is_some() || w.down_m_s.is_some();
+    match (w.ned_m_s, tables) {
+        (Some(_), true) => Err(cx.invalid(&["phase", key, "wind"], "give either `ned_m_s` or component tables, not both")),
+        (Some(v), false) => {
+            for c in v {
+                cx.check(&path("ned_m_s"), c, |x| x.abs() < 500.0, "is not a plausible wind (|w| < 500 m/s)")?;
+            }
+            Ok(WindConfig::Constant(v))
+        }
+        (None, true) => Ok(WindConfig::Tables {
+            north_m_s: altitude_table(cx, &path("north_m_s"), &w.north_m_s)?,
+            east_m_s: altitude_table(cx, &path("east_m_s"), &w.east_m_s)?,
+            down_m_s: altitude_table(cx, &path("down_m_s"), &w.down_m_s)?,
+        }),
+        (None, false) => Ok(WindConfig::None),
+    }
 }

@@ -14,6 +14,8 @@ pub struct DeckInput {
     pub central_body: Option<CentralBodyInput>,
     #[serde(default)]
     pub output: Option<OutputInput>,
+    #[serde(default)]
+    pub ephemeris: Option<EphemerisInput>,
     pub vehicle: BTreeMap<String, VehicleInput>,
     pub phase: BTreeMap<String, PhaseInput>,
 }
@@ -163,6 +165,30 @@ pub struct PhaseInput {
     pub drag: Option<bool>,
     pub corotating_atmosphere: Option<bool>,
     pub atmosphere: Option<AtmosphereInput>,
+    pub wind: Option<WindInput>,
+    pub third_bodies: Option<Vec<String>>,
+    pub srp: Option<SrpInput>,
+}
+
+/// `wind = { ned_m_s = [n, e, d] }` or `wind = { north_m_s = TABLE, east_m_s = TABLE, … }`;
+/// tables take `args = ["alt_m"]`. `wind = "none"` is written as `wind = {}`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WindInput {
+    pub ned_m_s: Option<[f64; 3]>,
+    pub north_m_s: Option<crate::table::TableSpec>,
+    pub east_m_s: Option<crate::table::TableSpec>,
+    pub down_m_s: Option<crate::table::TableSpec>,
+}
+
+/// `srp = { area_m2 = …, cr = …, shadow = "conical", poynting_robertson = false }`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SrpInput {
+    pub area_m2: f64,
+    pub cr: Option<f64>,
+    pub shadow: Option<String>,
+    pub poynting_robertson: Option<bool>,
 }
 
 /// `{ var = "...", op = "rise|fall|cross|reach", value = ... }`.
@@ -206,4 +232,16 @@ pub struct AtmosphereInput {
     pub rho0_kg_m3: Option<f64>,
     pub scale_height_m: Option<f64>,
     pub ref_alt_m: Option<f64>,
+    pub temperature_k: Option<crate::table::TableSpec>,
+    pub pressure_pa: Option<crate::table::TableSpec>,
+    pub density_kg_m3: Option<crate::table::TableSpec>,
+    pub speed_of_sound_m_s: Option<crate::table::TableSpec>,
+}
+
+/// `[ephemeris]`: where third-body positions come from.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EphemerisInput {
+    /// Path of a JPL SPK kernel (e.g. de421.bsp); absent = the embedded analytic Sun and Moon.
+    pub spk: Option<String>,
 }

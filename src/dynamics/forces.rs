@@ -1,11 +1,17 @@
-//! The force models of a phase, built once at phase start from its `ForceConfig`.
+//! The force models of a phase, built once at phase start from its `ForceConfig`, and the
+//! run-wide context they share (ephemeris, frame rotation, epoch).
 
 use crate::body::CentralBody;
-use crate::env::atmosphere::{self, Atmosphere, AtmosphereError};
-use crate::env::gravity::{GravityError, GravityField, GravitySpec, PointMass, Zonal};
-use crate::phase::{ForceConfig, GravityConfig};
+use crate::env::atmosphere::{self, Atmosphere, AtmosphereError, Profiles, TabulatedAtmosphere, Wind, WindProfile};
+use crate::env::ephemeris::{AnalyticSunMoon, Body, Ephemeris, EphemerisError, SpkEphemeris};
+use crate::env::gravity::{third_body_acceleration, GravityError, GravityField, GravitySpec, PointMass, Zonal};
+use crate::env::radiation::{Occulter, RadiationError, ShadowModel, SolarRadiation, SrpGeometry};
+use crate::frame::{B1950Realisation, FrameError, InertialFrame, InertialFrames};
+use crate::mission::Mission;
+use crate::phase::{AltitudeTable, ForceConfig, GravityConfig, WindConfig};
+use crate::table::{Table, TableError};
 use crate::vars::sample::Air;
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 
 /// Why the forces of a phase could not be built or evaluated.
 #[derive(Debug, thiserror::Error)]
@@ -17,6 +23,57 @@ pub enum DynamicsError {
     /// The atmosphere model could not be built or evaluated.
     #[error("atmosphere model: {0}")]
     Atmosphere(#[from] AtmosphereError),
+    /// The ephemeris could not be loaded or evaluated.
+    #[error("ephemeris: {0}")]
+    Ephemeris(#[from] EphemerisError),
+    /// A frame rotation could not be built.
+    #[error("frames: {0}")]
+    Frame(#[from] FrameError),
+    /// Solar radiation pressure settings are invalid.
+    #[error("solar radiation pressure: {0}")]
+    Radiation(#[from] RadiationError),
+    /// A table (wind, atmosphere) could not be built.
+    #[error("table: {0}")]
+    Table(#[from] TableError),
+    /// A wind table gave a non-finite value (altitude outside the table?).
+    #[error("wind table gave a non-finite value at altitude {alt_m} m")]
+    Wind {
+        /// Altitude, m.
+        alt_m: f64,
+    },
+}
+
+/// What all phases of a run share: the ephemeris, the rotation from J2000 to the integration
+/// frame, and the epoch in TDB.
+pub struct RunContext {
+    /// Source of third-body positions (J2000/ICRF axes).
+    pub ephemeris: Box<dyn Ephemeris>,
+    /// J2000 → integration frame.
+    pub j2000_to_frame: Matrix3<f64>,
+    /// TDB seconds past J2000 at T = 0 (TDB − TT periodic terms below 2 ms are neglected in t).
+    pub tdb0_s: f64,
+}
+
+impl RunContext {
+    /// Build the context of a mission: load its SPK kernel if it names one.
+    pub fn new(mission: &Mission) -> Result<Self, DynamicsError> {
+        let ephemeris: Box<dyn Ephemeris> = match &mission.spk_path {
+            Some(p) => Box::new(SpkEphemeris::load(p)?),
+            None => Box::new(AnalyticSunMoon),
+        };
+        let mut frames = InertialFrames::new(B1950Realisation::Fk4);
+        if mission.frame == InertialFrame::Greenwich {
+            frames = frames.with_greenwich_at(&mission.epoch, 0.0)?;
+        }
+        let j2000_to_frame = *frames.rotation(InertialFrame::J2000, mission.frame)?.matrix();
+        Ok(RunContext { ephemeris, j2000_to_frame, tdb0_s: crate::time::tdb_s_past_j2000(&mission.epoch) })
+    }
+
+    /// Position of `body` relative to the Earth at `t_s` after T = 0, integration frame, m.
+    #[inline]
+    pub fn geocentric_m(&self, body: Body, t_s: f64) -> Result<Vector3<f64>, EphemerisError> {
+        Ok(self.j2000_to_frame * self.ephemeris.position_m(body, Body::Earth, self.tdb0_s + t_s)?)
+    }
 }
 
 /// Central-body gravity, dispatched without a virtual call for the common models.
@@ -44,6 +101,14 @@ impl CentralGravity {
     }
 }
 
+/// A perturbing body.
+pub struct ThirdBody {
+    /// Which body.
+    pub body: Body,
+    /// Its gravitational parameter, m³/s².
+    pub mu_m3_s2: f64,
+}
+
 /// The force models active in a phase.
 pub struct Forces {
     /// Central-body gravity.
@@ -54,6 +119,12 @@ pub struct Forces {
     pub drag: bool,
     /// Whether the air co-rotates with the body.
     pub corotating: bool,
+    /// Wind relative to the body, NED.
+    pub wind: Wind,
+    /// Perturbing bodies.
+    pub third_bodies: Vec<ThirdBody>,
+    /// Solar radiation pressure.
+    pub srp: Option<SolarRadiation>,
 }
 
 impl Forces {
@@ -73,6 +144,56 @@ impl Forces {
             speed_of_sound_m_s: s.speed_of_sound_m_s,
         })
     }
+
+    /// Third-body accelerations (with the indirect term) at `r_m`, integration frame, m/s².
+    #[inline]
+    pub fn third_body_accel(&self, ctx: &RunContext, t_s: f64, r_m: &Vector3<f64>) -> Result<Vector3<f64>, EphemerisError> {
+        let mut a = Vector3::zeros();
+        for tb in &self.third_bodies {
+            let rb = ctx.geocentric_m(tb.body, t_s)?;
+            a += third_body_acceleration(tb.mu_m3_s2, r_m, &rb);
+        }
+        Ok(a)
+    }
+
+    /// Solar radiation pressure acceleration at (`r_m`, `v_m_s`) for a vehicle of `mass_kg`.
+    pub fn srp_accel(
+        &self,
+        ctx: &RunContext,
+        body: &CentralBody,
+        t_s: f64,
+        r_m: &Vector3<f64>,
+        v_m_s: &Vector3<f64>,
+        mass_kg: f64,
+    ) -> Result<Vector3<f64>, DynamicsError> {
+        let Some(srp) = &self.srp else { return Ok(Vector3::zeros()) };
+        let r_sun = ctx.geocentric_m(Body::Sun, t_s)?;
+        let moon = ctx.geocentric_m(Body::Moon, t_s)?;
+        let occulters = [
+            Occulter { center_m: Vector3::zeros(), radius_m: body.ellipsoid.a_m },
+            Occulter { center_m: moon, radius_m: Body::Moon.mean_radius_m() },
+        ];
+        // The Earth's heliocentric velocity, for the Poynting–Robertson term only.
+        let v_rel_sun = if srp.poynting_robertson {
+            let dt = 60.0;
+            let v_earth = -(ctx.geocentric_m(Body::Sun, t_s + dt)? - ctx.geocentric_m(Body::Sun, t_s - dt)?) / (2.0 * dt);
+            v_m_s + v_earth
+        } else {
+            *v_m_s
+        };
+        let g = SrpGeometry { r_sat_m: *r_m, r_sun_m: r_sun, v_sat_rel_sun_m_s: v_rel_sun, occulters: &occulters };
+        Ok(srp.acceleration(&g, mass_kg)?.accel_m_s2)
+    }
+}
+
+/// A closure over a validated altitude table (argument: geometric altitude, m).
+fn altitude_fn(spec: &AltitudeTable) -> Result<atmosphere::AltitudeFn, TableError> {
+    let t = Table::from_spec(spec)?;
+    Ok(Box::new(move |alt_m| t.eval(&[alt_m]).unwrap_or(f64::NAN)))
+}
+
+fn opt_fn(spec: &Option<AltitudeTable>) -> Result<Option<atmosphere::AltitudeFn>, TableError> {
+    spec.as_ref().map(altitude_fn).transpose()
 }
 
 /// Build the force models of a phase about `body`.
@@ -86,10 +207,53 @@ pub fn build_forces(cfg: &ForceConfig, body: &CentralBody) -> Result<Forces, Dyn
         }
     };
     let a = &cfg.atmosphere;
-    let atmosphere: Box<dyn Atmosphere> = if a.model == "exponential" {
+    let base: Box<dyn Atmosphere> = if a.model == "exponential" {
         Box::new(atmosphere::Exponential::new(a.rho0_kg_m3, a.scale_height_m, a.ref_alt_m, 288.15)?)
     } else {
         atmosphere::model_by_name(&a.model)?
     };
-    Ok(Forces { gravity, atmosphere: Some(atmosphere), drag: cfg.drag, corotating: cfg.corotating_atmosphere })
+    let t = &a.tables;
+    let any_table =
+        t.temperature_k.is_some() || t.pressure_pa.is_some() || t.density_kg_m3.is_some() || t.speed_of_sound_m_s.is_some();
+    let atmosphere: Box<dyn Atmosphere> = if any_table {
+        let profiles = Profiles {
+            temperature_k: opt_fn(&t.temperature_k)?,
+            pressure_pa: opt_fn(&t.pressure_pa)?,
+            density_kg_m3: opt_fn(&t.density_kg_m3)?,
+            speed_of_sound_m_s: opt_fn(&t.speed_of_sound_m_s)?,
+        };
+        Box::new(TabulatedAtmosphere::new(base, profiles))
+    } else {
+        base
+    };
+    let wind = match &cfg.wind {
+        WindConfig::None => Wind::None,
+        WindConfig::Constant(ned) => Wind::Constant { ned_m_s: *ned },
+        WindConfig::Tables { north_m_s, east_m_s, down_m_s } => {
+            Wind::Profile(WindProfile::new(opt_fn(north_m_s)?, opt_fn(east_m_s)?, opt_fn(down_m_s)?))
+        }
+    };
+    let third_bodies = cfg.third_bodies.iter().map(|&b| ThirdBody { body: b, mu_m3_s2: b.gm_m3_s2() }).collect();
+    let srp = match &cfg.srp {
+        None => None,
+        Some(s) => {
+            let mut r = SolarRadiation::new(s.cr, s.area_m2)?;
+            r.shadow = match s.shadow.as_str() {
+                "none" => ShadowModel::None,
+                "cylindrical" => ShadowModel::Cylindrical,
+                _ => ShadowModel::Conical,
+            };
+            r.poynting_robertson = s.poynting_robertson;
+            Some(r)
+        }
+    };
+    Ok(Forces {
+        gravity,
+        atmosphere: Some(atmosphere),
+        drag: cfg.drag,
+        corotating: cfg.corotating_atmosphere,
+        wind,
+        third_bodies,
+        srp,
+    })
 }

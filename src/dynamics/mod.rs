@@ -9,5 +9,5 @@ mod forces;
 mod point_mass;
 pub mod rigid_body;
 
-pub use forces::{build_forces, CentralGravity, DynamicsError, Forces};
+pub use forces::{build_forces, CentralGravity, DynamicsError, Forces, RunContext, ThirdBody};
 pub use point_mass::PointMass3Dof;

@@ -1,6 +1,8 @@
 //! Three-degree-of-freedom point-mass translational dynamics.
 
-use super::{DynamicsError, Forces};
+use super::{DynamicsError, Forces, RunContext};
+use crate::env::atmosphere::Wind;
+use crate::frame::ned_from_earth_fixed;
 use crate::body::CentralBody;
 use crate::frame::geodetic::body_fixed_to_geodetic;
 use crate::integrate::OdeSystem;
@@ -14,6 +16,8 @@ pub struct PointMass3Dof<'a> {
     pub body: &'a CentralBody,
     /// Force models of the phase.
     pub forces: &'a Forces,
+    /// Run-wide context (ephemeris, frames).
+    pub ctx: &'a RunContext,
     /// Vehicle mass, kg.
     pub mass_kg: f64,
     /// Drag coefficient times reference area, m².
@@ -33,34 +37,57 @@ struct Eval {
 
 impl<'a> PointMass3Dof<'a> {
     /// Dynamics of a vehicle of `mass_kg` with drag area `cd_area_m2` under `forces`.
-    pub fn new(body: &'a CentralBody, forces: &'a Forces, mass_kg: f64, cd_area_m2: f64) -> Self {
-        PointMass3Dof { body, forces, mass_kg, cd_area_m2, fault: None }
+    pub fn new(body: &'a CentralBody, forces: &'a Forces, ctx: &'a RunContext, mass_kg: f64, cd_area_m2: f64) -> Self {
+        PointMass3Dof { body, forces, ctx, mass_kg, cd_area_m2, fault: None }
+    }
+
+    fn note(&mut self, e: impl Into<DynamicsError>) {
+        if self.fault.is_none() {
+            self.fault = Some(e.into());
+        }
     }
 
     #[inline]
     fn evaluate(&mut self, t: f64, r: &Vector3<f64>, v: &Vector3<f64>, need_air: bool) -> Eval {
         let grav = self.forces.gravity.acceleration(t, r, self.body);
+        let mut accel = grav;
+        if !self.forces.third_bodies.is_empty() {
+            match self.forces.third_body_accel(self.ctx, t, r) {
+                Ok(a) => accel += a,
+                Err(e) => self.note(e),
+            }
+        }
+        if self.forces.srp.is_some() {
+            match self.forces.srp_accel(self.ctx, self.body, t, r, v, self.mass_kg) {
+                Ok(a) => accel += a,
+                Err(e) => self.note(e),
+            }
+        }
         let mut drag = Vector3::zeros();
         let mut air = crate::vars::sample::Air::default();
         let mut airspeed = 0.0;
         if need_air && self.forces.atmosphere.is_some() {
-            let v_air = if self.forces.corotating { self.body.relative_velocity(r, v) } else { *v };
-            airspeed = v_air.norm();
+            let mut v_air = if self.forces.corotating { self.body.relative_velocity(r, v) } else { *v };
             let r_bf = self.body.rotation.to_body_fixed(t, r);
-            let alt = body_fixed_to_geodetic(&r_bf, &self.body.ellipsoid).alt_m;
-            match self.forces.air(alt) {
-                Ok(a) => air = a,
-                Err(e) => {
-                    if self.fault.is_none() {
-                        self.fault = Some(e.into());
-                    }
+            let geo = body_fixed_to_geodetic(&r_bf, &self.body.ellipsoid);
+            if !matches!(self.forces.wind, Wind::None) {
+                let w = self.forces.wind.wind_ned_m_s(geo.alt_m);
+                if !w.iter().all(|x| x.is_finite()) {
+                    self.note(DynamicsError::Wind { alt_m: geo.alt_m });
                 }
+                let w_bf = ned_from_earth_fixed(geo.lat_rad, geo.lon_rad).matrix().transpose() * Vector3::from(w);
+                v_air -= self.body.rotation.to_inertial(t, &w_bf);
+            }
+            airspeed = v_air.norm();
+            match self.forces.air(geo.alt_m) {
+                Ok(a) => air = a,
+                Err(e) => self.note(e),
             }
             if self.forces.drag && self.cd_area_m2 > 0.0 && air.density_kg_m3 > 0.0 {
                 drag = v_air * (-0.5 * air.density_kg_m3 * airspeed * self.cd_area_m2 / self.mass_kg);
             }
         }
-        Eval { accel_m_s2: grav + drag, grav_m_s2: grav, drag_m_s2: drag, air, airspeed_m_s: airspeed }
+        Eval { accel_m_s2: accel + drag, grav_m_s2: grav, drag_m_s2: drag, air, airspeed_m_s: airspeed }
     }
 
     /// The sample (state plus force-model outputs) at `t_s` for state `y`.

@@ -114,13 +114,13 @@ pub struct Stats {
     pub accepted_steps: u64,
     /// Rejected trial steps (error too large, or a multistep iteration that did not converge).
     pub rejected_steps: u64,
-    /// Calls of [`OdeSystem::rhs`].
+    /// Calls of [`OdeSystem::rhs`](super::OdeSystem::rhs).
     pub rhs_evaluations: u64,
     /// Multistep history (re)builds.
     pub restarts: u64,
 }
 
-/// Why [`Integrator::step`] returned.
+/// Why [`Integrator::step`](super::Integrator::step) returned.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum StepOutcome {
     /// One step was taken and `t_limit` is still ahead.
@@ -152,7 +152,9 @@ pub enum IntegrateError {
         max_step_s: f64,
     },
     /// Tolerances that are not positive and finite.
-    #[error("tolerances must be positive and finite: rel_tol = {rel_tol:e}, abs_tol = {abs_tol:e}")]
+    #[error(
+        "tolerances must be positive and finite: rel_tol = {rel_tol:e}, abs_tol = {abs_tol:e}"
+    )]
     InvalidTolerance {
         /// Relative tolerance.
         rel_tol: f64,

@@ -118,6 +118,8 @@ pub struct Mission {
     pub deck_text: String,
     /// The `--set` overrides applied, as given.
     pub overrides: Vec<String>,
+    /// JPL SPK kernel for third bodies and the Sun; `None` uses the embedded analytic Sun and Moon.
+    pub spk_path: Option<std::path::PathBuf>,
 }
 
 impl Mission {

@@ -3,7 +3,7 @@
 //! print interrupts.
 
 use super::{initial_state, Mission};
-use crate::dynamics::{build_forces, DynamicsError, PointMass3Dof};
+use crate::dynamics::{build_forces, DynamicsError, PointMass3Dof, RunContext};
 use crate::integrate::{IntegrateError, Integrator, StepOutcome};
 use crate::phase::locate::illinois;
 use crate::phase::{Criterion, MassChange, Phase};
@@ -88,6 +88,10 @@ pub trait Sink {
     fn print_point(&mut self, p: &PrintPoint) -> std::io::Result<()>;
     /// A phase event.
     fn event(&mut self, e: &PhaseEventRecord) -> std::io::Result<()>;
+    /// Whether the run should stop now (Ctrl-C, a lost recorder); checked after every step.
+    fn cancelled(&self) -> bool {
+        false
+    }
 }
 
 /// Why a run stopped early.
@@ -150,6 +154,19 @@ pub enum RunError {
         /// Jettisoned, kg.
         jettison_kg: f64,
     },
+    /// The run-wide models (ephemeris kernel, frames) could not be set up.
+    #[error("setting up the run: {0}")]
+    Setup(DynamicsError),
+    /// A sink asked the run to stop (Ctrl-C or SIGTERM).
+    #[error("vehicle `{vehicle}`, phase {phase}: run stopped at t = {t_s} s on request")]
+    Cancelled {
+        /// Vehicle.
+        vehicle: String,
+        /// Phase.
+        phase: u32,
+        /// Time at which it stopped, s.
+        t_s: f64,
+    },
     /// A sink could not write.
     #[error("writing output: {0}")]
     Output(#[from] std::io::Error),
@@ -158,8 +175,16 @@ pub enum RunError {
 /// State handed from a parent vehicle to a separating one: (t, r, v).
 type Separation = (f64, Vector3<f64>, Vector3<f64>);
 
+/// What every flight of a run shares.
+struct Env<'a> {
+    mission: &'a Mission,
+    ctx: &'a RunContext,
+}
+
 /// Fly every vehicle of the mission; vehicles that separate from another fly after it.
 pub fn run(mission: &Mission, sink: &mut dyn Sink) -> Result<RunSummary, RunError> {
+    let ctx = RunContext::new(mission).map_err(RunError::Setup)?;
+    let env = Env { mission, ctx: &ctx };
     let mut summary = RunSummary::default();
     let mut separations: Vec<((usize, u32), Separation)> = Vec::new();
     let mut finals: Vec<Option<VehicleFinal>> = vec![None; mission.vehicles.len()];
@@ -190,7 +215,7 @@ pub fn run(mission: &Mission, sink: &mut dyn Sink) -> Result<RunSummary, RunErro
                 s
             }
         };
-        let fin = fly(mission, vi, start, sink, &mut summary, &mut separations)?;
+        let fin = fly(&env, vi, start, sink, &mut summary, &mut separations)?;
         finals[vi] = Some(fin);
     }
     summary.finals = mission
@@ -241,13 +266,14 @@ struct RepeatFrame {
 
 /// Fly one vehicle from `start` through its phases.
 fn fly(
-    mission: &Mission,
+    env: &Env,
     vi: usize,
     start: Separation,
     sink: &mut dyn Sink,
     summary: &mut RunSummary,
     separations: &mut Vec<((usize, u32), Separation)>,
 ) -> Result<VehicleFinal, RunError> {
+    let mission = env.mission;
     let vehicle = &mission.vehicles[vi];
     let name = vehicle.name.as_str();
     let (mut t, r0, v0) = start;
@@ -307,7 +333,7 @@ fn fly(
                 detail: None,
             },
         )?;
-        let ended = fly_phase(mission, vehicle, phase, &mut t, &mut y, mass, sink, summary)?;
+        let ended = fly_phase(env, vehicle, phase, &mut t, &mut y, mass, sink, summary)?;
         let text = ended.iter().map(|&i| phase.criteria_text[i].clone()).collect::<Vec<_>>().join("; ");
         let next = next_phase(phase, &mut repeats);
         let detail = next.map(|n| format!("next phase {n}"));
@@ -324,7 +350,7 @@ fn fly(
             },
         )?;
         let Some(next) = next else {
-            let derived = sample_at(mission, vehicle, phase, t, t, &y, mass)?;
+            let derived = sample_at(env, vehicle, phase, t, t, &y, mass)?;
             sink.print_point(&PrintPoint { vehicle: name, phase: phase.id, d: &derived })?;
             emit(
                 sink,
@@ -370,7 +396,7 @@ fn next_phase(phase: &Phase, repeats: &mut Vec<RepeatFrame>) -> Option<u32> {
 }
 
 fn sample_at(
-    mission: &Mission,
+    env: &Env,
     vehicle: &super::Vehicle,
     phase: &Phase,
     t: f64,
@@ -378,13 +404,14 @@ fn sample_at(
     y: &[f64],
     mass: f64,
 ) -> Result<Derived, RunError> {
+    let mission = env.mission;
     let forces = build_forces(&phase.forces, &mission.body).map_err(|source| RunError::Model {
         vehicle: vehicle.name.clone(),
         phase: phase.id,
         t_s: t,
         source,
     })?;
-    let mut sys = PointMass3Dof::new(&mission.body, &forces, mass, vehicle.cd * vehicle.area_m2);
+    let mut sys = PointMass3Dof::new(&mission.body, &forces, env.ctx, mass, vehicle.cd * vehicle.area_m2);
     let s = sys.sample(t, t0, y);
     Ok(Derived::new(&s, &mission.body))
 }
@@ -403,7 +430,7 @@ fn clock_target(c: &Criterion, t0: f64) -> Option<f64> {
 /// indices of the criteria that fired (several when they tie).
 #[allow(clippy::too_many_arguments)]
 fn fly_phase(
-    mission: &Mission,
+    env: &Env,
     vehicle: &super::Vehicle,
     phase: &Phase,
     t: &mut f64,
@@ -418,8 +445,9 @@ fn fly_phase(
         |t_s: f64, source: DynamicsError| RunError::Model { vehicle: name.into(), phase: phase.id, t_s, source };
     let num_err =
         |t_s: f64, source: IntegrateError| RunError::Numerical { vehicle: name.into(), phase: phase.id, t_s, source };
+    let mission = env.mission;
     let forces = build_forces(&phase.forces, &mission.body).map_err(|e| model_err(t0, e))?;
-    let mut sys = PointMass3Dof::new(&mission.body, &forces, mass, vehicle.cd * vehicle.area_m2);
+    let mut sys = PointMass3Dof::new(&mission.body, &forces, env.ctx, mass, vehicle.cd * vehicle.area_m2);
     let derive = |sys: &mut PointMass3Dof, tt: f64, yy: &[f64]| Derived::new(&sys.sample(tt, t0, yy), &mission.body);
 
     let d0 = derive(&mut sys, t0, y);
@@ -455,6 +483,9 @@ fn fly_phase(
             if (tp - t_limit) * dir < 0.0 {
                 t_limit = tp;
             }
+        }
+        if sink.cancelled() {
+            return Err(RunError::Cancelled { vehicle: name.into(), phase: phase.id, t_s: integ.t() });
         }
         let outcome = integ.step(&mut sys, t_limit).map_err(|e| num_err(integ.t(), e))?;
         if let Some(e) = sys.fault.take() {

@@ -39,4 +39,8 @@ impl Sink for FanOut<'_> {
     fn event(&mut self, e: &PhaseEventRecord) -> std::io::Result<()> {
         self.sinks.iter_mut().try_for_each(|s| s.event(e))
     }
+
+    fn cancelled(&self) -> bool {
+        self.sinks.iter().any(|s| s.cancelled())
+    }
 }

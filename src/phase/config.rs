@@ -31,6 +31,54 @@ pub enum GravityConfig {
     },
 }
 
+/// An altitude profile given as a 1-D table whose argument is geometric altitude (m).
+pub type AltitudeTable = crate::table::TableSpec;
+
+/// Input tables that supersede parts of the standard model (the gas laws complete the rest).
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct AtmosphereTables {
+    /// Temperature (K) against altitude.
+    pub temperature_k: Option<AltitudeTable>,
+    /// Pressure (Pa) against altitude.
+    pub pressure_pa: Option<AltitudeTable>,
+    /// Density (kg/m³) against altitude.
+    pub density_kg_m3: Option<AltitudeTable>,
+    /// Speed of sound (m/s) against altitude.
+    pub speed_of_sound_m_s: Option<AltitudeTable>,
+}
+
+/// Wind relative to the rotating body, in local geodetic North-East-Down axes.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub enum WindConfig {
+    /// Still air.
+    #[default]
+    None,
+    /// The same NED wind (m/s) at every altitude.
+    Constant([f64; 3]),
+    /// North, east and down components (m/s) as tables of altitude; a missing one is zero.
+    Tables {
+        /// North component.
+        north_m_s: Option<AltitudeTable>,
+        /// East component.
+        east_m_s: Option<AltitudeTable>,
+        /// Down component.
+        down_m_s: Option<AltitudeTable>,
+    },
+}
+
+/// Solar radiation pressure (cannonball) settings.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SrpConfig {
+    /// Area exposed to sunlight, m².
+    pub area_m2: f64,
+    /// Reflectivity coefficient Cr (1 absorbing … 2 mirror).
+    pub cr: f64,
+    /// Shadow model: "none", "cylindrical", "conical".
+    pub shadow: String,
+    /// Add the Poynting–Robertson drag term.
+    pub poynting_robertson: bool,
+}
+
 /// Atmosphere used for drag in a phase.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct AtmosphereConfig {
@@ -42,6 +90,8 @@ pub struct AtmosphereConfig {
     pub scale_height_m: f64,
     /// Exponential model: reference altitude, m.
     pub ref_alt_m: f64,
+    /// Input tables superseding the model.
+    pub tables: AtmosphereTables,
 }
 
 /// The forces acting during a phase.
@@ -55,6 +105,12 @@ pub struct ForceConfig {
     pub corotating_atmosphere: bool,
     /// The atmosphere (used when `drag` is on, and for air data outputs).
     pub atmosphere: AtmosphereConfig,
+    /// Wind.
+    pub wind: WindConfig,
+    /// Third bodies attracting the vehicle (inverse square, with the indirect term).
+    pub third_bodies: Vec<crate::env::ephemeris::Body>,
+    /// Solar radiation pressure, if on.
+    pub srp: Option<SrpConfig>,
 }
 
 /// A mass change applied at the start of a phase (before its first step).

@@ -40,7 +40,12 @@ pub(crate) fn wire_quaternion(q: &UnitQuaternion<f64>) -> Quaternion {
 /// Writes `src` into `out`, reusing its strings' capacity: stamp = `d.s.t_s` rounded to the
 /// nanosecond, `frame_id`, and `epoch` (the absolute epoch label of the stamp; may be empty).
 /// Dynamic pressure is 0.5 ρ V² with the true airspeed; Mach is [`crate::vars::Sample::mach`].
-pub fn fill_vehicle_state(out: &mut VehicleState, src: &StateInput, frame_id: &str, epoch: &str) -> Result<(), RosError> {
+pub fn fill_vehicle_state(
+    out: &mut VehicleState,
+    src: &StateInput,
+    frame_id: &str,
+    epoch: &str,
+) -> Result<(), RosError> {
     let s = &src.d.s;
     out.header.stamp = time_from_s(s.t_s)?;
     set_str(&mut out.header.frame_id, frame_id);
@@ -104,7 +109,9 @@ pub fn fill_query(
 /// a non-unit quaternion is for [`Command::validate`] to refuse).
 pub fn command_from_wire(c: GuidanceCommand) -> Result<Command, InterfaceError> {
     let attitude = match AttitudeMode::try_from(c.attitude_mode)? {
-        AttitudeMode::Quaternion => Command::from_raw_quaternion(c.attitude.w, c.attitude.x, c.attitude.y, c.attitude.z),
+        AttitudeMode::Quaternion => {
+            Command::from_raw_quaternion(c.attitude.w, c.attitude.x, c.attitude.y, c.attitude.z)
+        }
         AttitudeMode::BodyRates => AttitudeCommand::BodyRates(Vector3::from(c.body_rates_rad_s)),
         AttitudeMode::None => AttitudeCommand::Hold,
     };

@@ -81,7 +81,10 @@ pub struct RosGuidanceLink {
 
 impl std::fmt::Debug for RosGuidanceLink {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("RosGuidanceLink").field("topic", &self.query_pub.topic).field("stats", &self.stats).finish_non_exhaustive()
+        f.debug_struct("RosGuidanceLink")
+            .field("topic", &self.query_pub.topic)
+            .field("stats", &self.stats)
+            .finish_non_exhaustive()
     }
 }
 
@@ -93,7 +96,11 @@ enum Waited {
 
 /// Discovered writers of other participants on a DDS topic.
 fn writer_count(ctx: &Context, dds_topic: &str) -> usize {
-    ctx.domain_participant().discovered_writers().iter().filter(|w| w.publication_topic_data.topic_name == dds_topic).count()
+    ctx.domain_participant()
+        .discovered_writers()
+        .iter()
+        .filter(|w| w.publication_topic_data.topic_name == dds_topic)
+        .count()
 }
 
 fn link_error(e: RosError) -> LinkError {
@@ -262,7 +269,8 @@ impl GuidanceLink for RosGuidanceLink {
             label(query.state.s.t_s, &mut self.epoch_buf);
         }
         let wire_timeout_s = if deadline.is_some() { timeout_s } else { 0.0 };
-        fill_query(&mut self.msg, query, &self.frame_id, &self.epoch_buf, self.engine_count, wire_timeout_s).map_err(link_error)?;
+        fill_query(&mut self.msg, query, &self.frame_id, &self.epoch_buf, self.engine_count, wire_timeout_s)
+            .map_err(link_error)?;
         self.stats.exchanges += 1;
         let is_handshake = query.kind == InterruptKind::Handshake;
         if is_handshake || !self.stats.handshake_done {

@@ -4,8 +4,7 @@
 use super::RosError;
 use crate::interface::builtin_interfaces::Time;
 use crate::interface::geometry_msgs::{
-    Point, Pose, PoseWithCovariance, Quaternion, Transform, TransformStamped, Twist,
-    TwistWithCovariance, Vector3,
+    Point, Pose, PoseWithCovariance, Quaternion, Transform, TransformStamped, Twist, TwistWithCovariance, Vector3,
 };
 use crate::interface::mats_msgs::{GuidanceCommand, GuidanceQuery, PhaseEvent, VehicleState};
 use crate::interface::nav_msgs::Odometry;

@@ -55,11 +55,9 @@ pub use convert::{command_from_wire, fill_query, fill_vehicle_state, StateInput}
 pub use link::{EpochLabel, LinkStats, RosGuidanceLink};
 pub use message::{dds_type_name, RawCdr};
 pub use node::{dds_context, RosNode};
-pub use qos::{
-    clock_qos, command_qos, events_qos, query_qos, telemetry_qos, tf_qos, tf_static_qos,
-};
+pub use qos::{clock_qos, command_qos, events_qos, query_qos, telemetry_qos, tf_qos, tf_static_qos};
 pub use replay::{replay, ReplayMessage, ReplayOptions, ReplayStats};
-pub use tf::{enu_rotation, odometry_from_state, LOCAL_FRAME, EARTH_FRAME};
+pub use tf::{enu_rotation, odometry_from_state, EARTH_FRAME, LOCAL_FRAME};
 
 use std::time::Duration;
 

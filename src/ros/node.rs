@@ -13,7 +13,9 @@ use crate::interface::tf2_msgs::TFMessage;
 use crate::interface::RosMessage;
 use nalgebra::UnitQuaternion;
 use ros2_client::dds::rustdds::DomainParticipantBuilder;
-use ros2_client::{Context, MessageTypeName, Name, Node, NodeName, NodeOptions, Publisher, QosProfile, Subscription, WriteError};
+use ros2_client::{
+    Context, MessageTypeName, Name, Node, NodeName, NodeOptions, Publisher, QosProfile, Subscription, WriteError,
+};
 use serde::Serialize;
 use std::net::Ipv4Addr;
 use std::sync::Arc;
@@ -74,7 +76,11 @@ pub fn dds_context(domain_id: u16, loopback_only: bool) -> Result<Context, RosEr
     if loopback_only {
         b = b.with_only_networks([Ipv4Addr::LOCALHOST]);
     }
-    let create = |source: ros2_client::CreateError| RosError::Create { entity: "dds participant", name: format!("domain {domain_id}"), source };
+    let create = |source: ros2_client::CreateError| RosError::Create {
+        entity: "dds participant",
+        name: format!("domain {domain_id}"),
+        source,
+    };
     let dp = b.build().map_err(|e| create(e.into()))?;
     Context::from_domain_participant(dp).map_err(create)
 }
@@ -125,7 +131,11 @@ impl RosNode {
             .new_node(node_name, options)
             .map_err(|source| RosError::Node { name: cfg.node_name.clone(), source })?;
         // The spinner runs discovery bookkeeping; it must run before anything waits on it.
-        let spinner = node.spinner().map_err(|source| RosError::Create { entity: "spinner", name: cfg.node_name.clone(), source })?;
+        let spinner = node.spinner().map_err(|source| RosError::Create {
+            entity: "spinner",
+            name: cfg.node_name.clone(),
+            source,
+        })?;
         rt.spawn(spinner.spin());
         let block = cfg.publish_block();
         let clock = make_publisher(&mut node, "/", "clock", &qos::clock_qos())?;
@@ -188,7 +198,11 @@ impl RosNode {
     /// its `/tf` transform. With `inertial_to_ecef` (the rotation from the integration frame to
     /// the central body's body-fixed frame at the stamp) also `mats_<frame>` → `earth` (once per
     /// stamp) and, the first time, `earth` → `launch_site` on `/tf_static`.
-    pub fn publish_state(&mut self, state: &VehicleState, inertial_to_ecef: Option<&UnitQuaternion<f64>>) -> Result<(), RosError> {
+    pub fn publish_state(
+        &mut self,
+        state: &VehicleState,
+        inertial_to_ecef: Option<&UnitQuaternion<f64>>,
+    ) -> Result<(), RosError> {
         let i = self.vehicle_index(&state.vehicle)?;
         let v = &self.vehicles[i];
         let odom = super::tf::odometry_from_state(state, &self.inertial_frame, &v.base_link);
@@ -234,7 +248,12 @@ impl RosNode {
 
     /// A writer of pre-serialized CDR on `topic` (a full ROS name) of ROS type `type_name`
     /// (`package/msg/Type`).
-    pub(crate) fn raw_publisher(&mut self, topic: &str, type_name: &str, qos: &QosProfile) -> Result<Named<RawCdr>, RosError> {
+    pub(crate) fn raw_publisher(
+        &mut self,
+        topic: &str,
+        type_name: &str,
+        qos: &QosProfile,
+    ) -> Result<Named<RawCdr>, RosError> {
         let (ns, leaf) = topic.rsplit_once('/').unwrap_or(("", topic));
         let ns = if ns.is_empty() { "/" } else { ns };
         let name = Name::new(ns, leaf).map_err(|source| RosError::Name { name: topic.to_owned(), source })?;
@@ -245,33 +264,63 @@ impl RosNode {
     /// How many readers of other participants are discovered on `topic` (a full ROS name).
     pub fn subscriber_count(&self, topic: &str) -> usize {
         let dds = format!("rt{topic}");
-        self.ctx.domain_participant().discovered_readers().iter().filter(|r| r.subscription_topic_data.topic_name == dds).count()
+        self.ctx
+            .domain_participant()
+            .discovered_readers()
+            .iter()
+            .filter(|r| r.subscription_topic_data.topic_name == dds)
+            .count()
     }
 }
 
-fn create_named<M: Serialize>(node: &mut Node, name: Name, topic: String, type_name: MessageTypeName, qos: &QosProfile) -> Result<Named<M>, RosError> {
-    let t = node
-        .create_topic(&name, type_name, qos)
-        .map_err(|source| RosError::Create { entity: "topic", name: topic.clone(), source })?;
-    let publisher = node
-        .create_publisher::<M>(&t, Some(qos.clone()))
-        .map_err(|source| RosError::Create { entity: "publisher", name: topic.clone(), source })?;
+fn create_named<M: Serialize>(
+    node: &mut Node,
+    name: Name,
+    topic: String,
+    type_name: MessageTypeName,
+    qos: &QosProfile,
+) -> Result<Named<M>, RosError> {
+    let t = node.create_topic(&name, type_name, qos).map_err(|source| RosError::Create {
+        entity: "topic",
+        name: topic.clone(),
+        source,
+    })?;
+    let publisher = node.create_publisher::<M>(&t, Some(qos.clone())).map_err(|source| RosError::Create {
+        entity: "publisher",
+        name: topic.clone(),
+        source,
+    })?;
     Ok(Named { topic, publisher })
 }
 
 /// A publisher of an `interface` message on `<namespace>/<base>`.
-pub(crate) fn make_publisher<M: RosMessage>(node: &mut Node, namespace: &str, base: &str, qos: &QosProfile) -> Result<Named<M>, RosError> {
+pub(crate) fn make_publisher<M: RosMessage>(
+    node: &mut Node,
+    namespace: &str,
+    base: &str,
+    qos: &QosProfile,
+) -> Result<Named<M>, RosError> {
     let name = ros_name(namespace, base)?;
     create_named(node, name, ros_name_str(namespace, base), type_name_of::<M>(), qos)
 }
 
 /// A subscription to an `interface` message on `<namespace>/<base>`.
-pub(crate) fn make_subscription<M: RosMessage + 'static>(node: &mut Node, namespace: &str, base: &str, qos: &QosProfile) -> Result<Subscription<M>, RosError> {
+pub(crate) fn make_subscription<M: RosMessage + 'static>(
+    node: &mut Node,
+    namespace: &str,
+    base: &str,
+    qos: &QosProfile,
+) -> Result<Subscription<M>, RosError> {
     let name = ros_name(namespace, base)?;
     let topic = ros_name_str(namespace, base);
-    let t = node
-        .create_topic(&name, type_name_of::<M>(), qos)
-        .map_err(|source| RosError::Create { entity: "topic", name: topic.clone(), source })?;
-    node.create_subscription::<M>(&t, Some(qos.clone()))
-        .map_err(|source| RosError::Create { entity: "subscription", name: topic, source })
+    let t = node.create_topic(&name, type_name_of::<M>(), qos).map_err(|source| RosError::Create {
+        entity: "topic",
+        name: topic.clone(),
+        source,
+    })?;
+    node.create_subscription::<M>(&t, Some(qos.clone())).map_err(|source| RosError::Create {
+        entity: "subscription",
+        name: topic,
+        source,
+    })
 }

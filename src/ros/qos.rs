@@ -27,17 +27,13 @@ pub fn tf_qos(block: Duration) -> QosProfile {
 
 /// `/tf_static`: reliable, transient local, keep last 1 (tf2_ros `StaticBroadcasterQoS`).
 pub fn tf_static_qos(block: Duration) -> QosProfile {
-    telemetry_qos(block)
-        .durability(Durability::TransientLocal)
-        .history(History::KeepLast { depth: 1 })
+    telemetry_qos(block).durability(Durability::TransientLocal).history(History::KeepLast { depth: 1 })
 }
 
 /// `<ns>/events`: reliable, transient local, keep last 100, so a late joiner gets the recent
 /// events of the run.
 pub fn events_qos(block: Duration) -> QosProfile {
-    telemetry_qos(block)
-        .durability(Durability::TransientLocal)
-        .history(History::KeepLast { depth: 100 })
+    telemetry_qos(block).durability(Durability::TransientLocal).history(History::KeepLast { depth: 100 })
 }
 
 /// Guidance queries (written by mats): reliable, volatile, keep last 10. Only one query is

@@ -93,7 +93,10 @@ fn conv_command_from_wire_each_mode() {
     let AttitudeCommand::Quaternion(q) = c.attitude else { panic!("quaternion mode gives {:?}", c.attitude) };
     // Passed unnormalised, for `Command::validate` to judge.
     assert_eq!((q.w, q.i, q.j, q.k), (0.9, 0.1, 0.2, 0.3));
-    assert_eq!((c.throttle, c.engine_on, c.phase_request), (vec![0.5, 1.0], vec![true, false], crate::cosim::PhaseRequest::Jump(30)));
+    assert_eq!(
+        (c.throttle, c.engine_on, c.phase_request),
+        (vec![0.5, 1.0], vec![true, false], crate::cosim::PhaseRequest::Jump(30))
+    );
     let rates = GuidanceCommand {
         attitude_mode: GuidanceCommand::ATTITUDE_BODY_RATES,
         body_rates_rad_s: [0.1, -0.2, f64::NAN],
@@ -111,13 +114,8 @@ fn conv_command_from_wire_each_mode() {
 
 #[test]
 fn conv_raw_cdr_reproduces_the_payload() {
-    let s = VehicleState {
-        vehicle: "odd".into(),
-        epoch: "x".into(),
-        phase: 7,
-        mass_kg: 1.5,
-        ..VehicleState::default()
-    };
+    let s =
+        VehicleState { vehicle: "odd".into(), epoch: "x".into(), phase: 7, mass_kg: 1.5, ..VehicleState::default() };
     let payload = encode_cdr(&s).unwrap();
     assert_eq!(payload[..4], CDR_LE_HEADER);
     let raw = RawCdr(payload[4..].to_vec());
@@ -127,7 +125,10 @@ fn conv_raw_cdr_reproduces_the_payload() {
 
 #[test]
 fn conv_dds_type_names() {
-    assert_eq!(dds_type_name("mats_msgs/msg/VehicleState").unwrap().dds_msg_type(), "mats_msgs::msg::dds_::VehicleState_");
+    assert_eq!(
+        dds_type_name("mats_msgs/msg/VehicleState").unwrap().dds_msg_type(),
+        "mats_msgs::msg::dds_::VehicleState_"
+    );
     for bad in ["mats_msgs/VehicleState", "/msg/X", "a/msg/", "a/srv/X", "a/msg/X/y"] {
         assert!(matches!(dds_type_name(bad), Err(RosError::TypeName(_))), "{bad}");
     }
@@ -171,7 +172,10 @@ fn val_enu_axes_are_the_geodetic_derivatives() {
     for (lat_deg, lon_deg) in [(28.5, -80.6), (-45.0, 170.0), (0.0, 0.0), (89.0, 45.0), (5.2, -52.8)] {
         let g = Geodetic { lat_rad: f64::to_radians(lat_deg), lon_rad: f64::to_radians(lon_deg), alt_m: 10.0 };
         let p = |dlat: f64, dlon: f64, dh: f64| {
-            geodetic_to_body_fixed(&Geodetic { lat_rad: g.lat_rad + dlat, lon_rad: g.lon_rad + dlon, alt_m: g.alt_m + dh }, &ell)
+            geodetic_to_body_fixed(
+                &Geodetic { lat_rad: g.lat_rad + dlat, lon_rad: g.lon_rad + dlon, alt_m: g.alt_m + dh },
+                &ell,
+            )
         };
         let h = 1e-7;
         let east = (p(0.0, h, 0.0) - p(0.0, -h, 0.0)).normalize();
@@ -281,9 +285,21 @@ mod peer {
                 let mut node = ctx.new_node(NodeName::new(&ns, "test_peer").unwrap(), opts).unwrap();
                 tokio::spawn(node.spinner().unwrap().spin());
                 let qq = query_qos(Duration::from_millis(100));
-                let qt = node.create_topic(&Name::new(&topic_ns, "query").unwrap(), MessageTypeName::new("mats_msgs", "GuidanceQuery"), &qq).unwrap();
+                let qt = node
+                    .create_topic(
+                        &Name::new(&topic_ns, "query").unwrap(),
+                        MessageTypeName::new("mats_msgs", "GuidanceQuery"),
+                        &qq,
+                    )
+                    .unwrap();
                 let sub = node.create_subscription::<GuidanceQuery>(&qt, Some(qq)).unwrap();
-                let ct = node.create_topic(&Name::new(&topic_ns, "command").unwrap(), MessageTypeName::new("mats_msgs", "GuidanceCommand"), &command_qos()).unwrap();
+                let ct = node
+                    .create_topic(
+                        &Name::new(&topic_ns, "command").unwrap(),
+                        MessageTypeName::new("mats_msgs", "GuidanceCommand"),
+                        &command_qos(),
+                    )
+                    .unwrap();
                 let publ = node.create_publisher::<GuidanceCommand>(&ct, Some(command_qos())).unwrap();
                 let stream = sub.async_stream();
                 futures::pin_mut!(stream);
@@ -346,7 +362,9 @@ fn dds_lockstep_answers_every_query_in_order() {
     assert!(matches!(hs, LinkAnswer::Command(Command { sequence: 0, .. })), "{hs:?}");
     for seq in 1..=50 {
         let q = query(seq, InterruptKind::Periodic, &d);
-        let LinkAnswer::Command(c) = link.exchange(&q, 5.0).unwrap() else { panic!("query {seq} not answered: {:?}", link.stats()) };
+        let LinkAnswer::Command(c) = link.exchange(&q, 5.0).unwrap() else {
+            panic!("query {seq} not answered: {:?}", link.stats())
+        };
         assert_eq!(c.sequence, seq);
         assert_eq!(c.attitude, AttitudeCommand::Quaternion(q.attitude), "query {seq}");
         assert_eq!(c.throttle, vec![seq as f64 / 1000.0; 2]);
@@ -447,4 +465,63 @@ fn dds_publishers_start_and_reject_bad_vehicle_names() {
     s.vehicle = "my-rocket".into();
     assert!(matches!(node.publish_state(&s, None), Err(RosError::Name { .. })));
     assert!(matches!(node.publish_clock(f64::NAN), Err(RosError::Interface(_))));
+}
+
+#[test]
+fn dds_replay_republishes_the_recorded_bytes_with_their_timing() {
+    use futures::StreamExt;
+    use ros2_client::{MessageTypeName, Name, NodeName, NodeOptions};
+    let domain = 66;
+    let states: Vec<VehicleState> = (0..3)
+        .map(|i| VehicleState { vehicle: "replayed".into(), phase: i, mass_kg: 100.0 + f64::from(i), ..VehicleState::default() })
+        .collect();
+    // A subscriber on its own participant, as `ros2 topic echo` would be.
+    let ctx = dds_context(domain, true).unwrap();
+    let opts = NodeOptions::new().enable_rosout(false).start_parameter_services(false);
+    let mut sub_node = ctx.new_node(NodeName::new("/", "replay_listener").unwrap(), opts).unwrap();
+    let q = telemetry_qos(Duration::from_millis(50));
+    let topic = sub_node
+        .create_topic(&Name::new("/mats/replayed", "state").unwrap(), MessageTypeName::new("mats_msgs", "VehicleState"), &q)
+        .unwrap();
+    let sub = sub_node.create_subscription::<VehicleState>(&topic, Some(q)).unwrap();
+    let mut node = node_on(domain);
+    let messages: Vec<ReplayMessage> = states
+        .iter()
+        .enumerate()
+        .map(|(i, s)| ReplayMessage {
+            topic: "/mats/replayed/state".into(),
+            type_name: "mats_msgs/msg/VehicleState".into(),
+            log_time_ns: 100_000_000 * i as u64,
+            cdr: encode_cdr(s).unwrap(),
+        })
+        .chain(std::iter::once(ReplayMessage {
+            topic: "/mats/replayed/state".into(),
+            type_name: "mats_msgs/msg/VehicleState".into(),
+            log_time_ns: 300_000_000,
+            cdr: vec![0x00, 0x00, 0x00, 0x00, 0x01], // big-endian: skipped
+        }))
+        .collect();
+    let topics = [("/mats/replayed/state".to_owned(), "mats_msgs/msg/VehicleState".to_owned())];
+    let opts = ReplayOptions { rate: 2.0, discovery_wait_s: 1.0, stop: None };
+    let t0 = Instant::now();
+    let stats = replay(&mut node, &topics, messages, &opts).unwrap();
+    let played_s = t0.elapsed().as_secs_f64() - opts.discovery_wait_s;
+    assert_eq!((stats.published, stats.skipped, stats.topics), (3, 1, 1), "{stats:?}");
+    // Log times 0, 0.1, 0.2 s (and the skipped one at 0.3 s) at rate 2: at least 0.1 s of wall time.
+    assert!(played_s >= 0.1, "played in {played_s} s");
+    let rt = tokio::runtime::Builder::new_current_thread().enable_all().build().unwrap();
+    let got: Vec<VehicleState> = rt.block_on(async {
+        let stream = sub.async_stream();
+        futures::pin_mut!(stream);
+        let mut got = Vec::new();
+        while got.len() < 3 {
+            match tokio::time::timeout(Duration::from_secs(5), stream.next()).await {
+                Ok(Some(Ok((s, _)))) => got.push(s),
+                Ok(_) => panic!("after {} states the subscription failed", got.len()),
+                Err(_) => panic!("after {} states nothing more within 5 s", got.len()),
+            }
+        }
+        got
+    });
+    assert_eq!(got, states);
 }

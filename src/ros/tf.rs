@@ -4,8 +4,8 @@
 //! `p_parent = rotation · p_child + translation`.
 
 use crate::interface::geometry_msgs::{
-    Point, Pose, PoseWithCovariance, Quaternion, Transform, TransformStamped, Twist,
-    TwistWithCovariance, Vector3 as WireVector3,
+    Point, Pose, PoseWithCovariance, Quaternion, Transform, TransformStamped, Twist, TwistWithCovariance,
+    Vector3 as WireVector3,
 };
 use crate::interface::mats_msgs::VehicleState;
 use crate::interface::nav_msgs::Odometry;
@@ -87,7 +87,11 @@ pub(crate) fn base_link_transform(s: &VehicleState, inertial_frame: &str, child_
 }
 
 /// The transform `mats_<frame>` → `earth` given the rotation inertial → body-fixed.
-pub(crate) fn earth_transform(s: &VehicleState, inertial_frame: &str, inertial_to_ecef: &UnitQuaternion<f64>) -> TransformStamped {
+pub(crate) fn earth_transform(
+    s: &VehicleState,
+    inertial_frame: &str,
+    inertial_to_ecef: &UnitQuaternion<f64>,
+) -> TransformStamped {
     TransformStamped {
         header: Header { stamp: s.header.stamp, frame_id: inertial_frame.to_owned() },
         child_frame_id: EARTH_FRAME.to_owned(),

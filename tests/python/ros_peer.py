@@ -176,17 +176,25 @@ def main():
         ]:
             r = DataReader(dp, Topic(dp, topic, typ), qos=q)
             ws.attach(ReadCondition(r, SampleState.Any | ViewState.Any | InstanceState.Any))
-            listeners.append((name, r, fmt))
+            listeners.append((name, r, fmt, typ))
     emit(event="ready", mode=a.mode, pid=os.getpid())
 
     answered = 0
+    seen_engine = False
     end = time.monotonic() + a.run_s
     while time.monotonic() < end:
         ws.wait(duration(milliseconds=50))
-        for name, r, fmt in listeners:
+        for name, r, fmt, typ in listeners:
             for x in r.take(N=100):
-                emit(event="recv_" + name, msg=fmt(x))
+                if isinstance(x, typ):  # not an InvalidSample (a writer leaving)
+                    emit(event="recv_" + name, msg=fmt(x))
+        if seen_engine and not reader.get_matched_publications():
+            emit(event="engine_gone")
+            return
         for q in reader.take(N=100):
+            if not isinstance(q, m.GuidanceQuery):
+                continue
+            seen_engine = True
             emit(event="recv_query", sequence=q.sequence, interrupt=q.interrupt, engine_count=q.engine_count,
                  timeout_s=q.timeout_s, stamp=[q.header.stamp.sec, q.header.stamp.nanosec],
                  frame_id=q.header.frame_id, state=state_json(q.state))

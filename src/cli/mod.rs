@@ -1,0 +1,5 @@
+//! Subcommands of the `mats` binary, one module each.
+
+pub mod bag;
+pub mod env;
+pub mod run;
