@@ -32,9 +32,13 @@ pub mod output;
 pub mod phase;
 /// MCAP recording and reading.
 pub mod record;
+/// Vehicle propulsion: engines.
+pub mod vehicle;
 /// Table interpolation, 1–4 dimensions.
 pub mod table;
 /// Epochs and time scales (hifitime at the edges).
 pub mod time;
+/// Open-loop attitude steering laws.
+pub mod steering;
 /// The symbol table of computed variables.
 pub mod vars;

@@ -171,7 +171,8 @@ pub fn resolve(input: DeckInput, text: &str, file: &str, base_dir: Option<&std::
     if vehicle_names.is_empty() {
         return Err(cx.invalid(&["vehicle"], "the deck defines no vehicle"));
     }
-    let phases = resolve_phases(&cx, &input.phase, &vehicle_names, &body)?;
+    let engine_counts: Vec<usize> = input.vehicle.values().map(|v| v.engines.len()).collect();
+    let phases = resolve_phases(&cx, &input.phase, &vehicle_names, &body, &engine_counts)?;
     let mut vehicles = Vec::with_capacity(vehicle_names.len());
     for (name, v) in &input.vehicle {
         vehicles.push(resolve_vehicle(&cx, name, v, &vehicle_names, &phases, &body)?);
@@ -320,7 +321,9 @@ fn resolve_vehicle(
         None => *own.first().ok_or_else(|| cx.invalid(&["vehicle", name], format!("vehicle `{name}` has no phase")))?,
     };
     let initial = resolve_initial(cx, name, &v.initial, names, phases, body)?;
-    Ok(Vehicle { name: name.to_owned(), mass_kg, area_m2, cd, initial, first_phase })
+    let propellant_kg = cx.check(&p("propellant_kg"), v.propellant_kg.unwrap_or(0.0), |x| x >= 0.0 && x < mass_kg, "must be in [0, mass_kg)")?;
+    let engines = resolve_engines(cx, name, v)?;
+    Ok(Vehicle { name: name.to_owned(), mass_kg, area_m2, cd, initial, first_phase, propellant_kg, engines })
 }
 
 fn deg(cx: &Ctx, path: &[&str], v: f64, lo: f64, hi: f64) -> Result<f64, DeckError> {
@@ -458,7 +461,7 @@ fn resolve_initial(
 }
 
 /// Built-in defaults a vehicle's first phase starts from.
-fn default_phase(vehicle: usize) -> Phase {
+fn default_phase(vehicle: usize, engines: usize) -> Phase {
     Phase {
         id: 0,
         vehicle,
@@ -474,6 +477,7 @@ fn default_phase(vehicle: usize) -> Phase {
         criteria: Vec::new(),
         criteria_text: Vec::new(),
         mass_change: None,
+        set_propellant_kg: None,
         next: None,
         forces: ForceConfig {
             gravity: GravityConfig::Zonal { j: ZonalSet::Egm96.constants().2, r_ref_m: ZonalSet::Egm96.constants().1 },
@@ -493,6 +497,9 @@ fn default_phase(vehicle: usize) -> Phase {
         event_tol_s: 1e-9,
         max_check_interval_s: 60.0,
         repeat: None,
+        propulsion: crate::phase::PropulsionConfig { engines_on: vec![false; engines], throttle: vec![1.0; engines] },
+        steering: crate::steering::Steering::LaunchVertical,
+        steering_text: "launch_vertical".into(),
     }
 }
 
@@ -501,6 +508,7 @@ fn resolve_phases(
     inputs: &std::collections::BTreeMap<String, PhaseInput>,
     vehicles: &[String],
     body: &CentralBody,
+    engine_counts: &[usize],
 ) -> Result<Vec<Phase>, DeckError> {
     let mut ids: Vec<(u32, &str, &PhaseInput)> = Vec::with_capacity(inputs.len());
     for (key, p) in inputs {
@@ -530,9 +538,10 @@ fn resolve_phases(
             })?,
         };
         last_vehicle = Some(vehicle);
-        let mut ph = last_of_vehicle[vehicle].clone().unwrap_or_else(|| default_phase(vehicle));
+        let mut ph = last_of_vehicle[vehicle].clone().unwrap_or_else(|| default_phase(vehicle, engine_counts[vehicle]));
         ph.id = id;
         ph.mass_change = None;
+        ph.set_propellant_kg = None;
         ph.next = None;
         ph.repeat = None;
         supersede(cx, key, p, &mut ph, body)?;
@@ -669,6 +678,9 @@ fn supersede(cx: &Ctx, key: &str, p: &PhaseInput, ph: &mut Phase, body: &Central
         (None, Some(m)) => ph.mass_change = Some(MassChange::JettisonKg(positive("jettison_kg", m)?)),
         (None, None) => {}
     }
+    if let Some(m) = p.set_propellant_kg {
+        ph.set_propellant_kg = Some(cx.check(&path("set_propellant_kg"), m, |x| x >= 0.0, "must not be negative")?);
+    }
     if let Some(g) = &p.gravity {
         ph.forces.gravity = resolve_gravity(cx, key, g, body)?;
     }
@@ -683,6 +695,22 @@ fn supersede(cx: &Ctx, key: &str, p: &PhaseInput, ph: &mut Phase, body: &Central
     }
     if let Some(w) = &p.wind {
         ph.forces.wind = resolve_wind(cx, key, w)?;
+    }
+    let n_engines = ph.propulsion.engines_on.len();
+    if let Some(on) = &p.engines_on {
+        ph.propulsion.engines_on = per_engine(cx, &path("engines_on"), on, n_engines)?;
+    }
+    if let Some(th) = &p.throttle {
+        let th = per_engine(cx, &path("throttle"), th, n_engines)?;
+        for t in &th {
+            cx.check(&path("throttle"), *t, |x| (0.0..=1.0).contains(&x), "is outside [0, 1]")?;
+        }
+        ph.propulsion.throttle = th;
+    }
+    if let Some(st) = &p.steering {
+        let (law, text) = resolve_steering(cx, key, st)?;
+        ph.steering = law;
+        ph.steering_text = text;
     }
     if let Some(bodies) = &p.third_bodies {
         let mut out = Vec::with_capacity(bodies.len());
@@ -863,4 +891,99 @@ fn resolve_wind(cx: &Ctx, key: &str, w: &WindInput) -> Result<WindConfig, DeckEr
         }),
         (None, false) => Ok(WindConfig::None),
     }
+}
+
+fn per_engine<T: Clone>(cx: &Ctx, path: &[&str], v: &PerEngine<T>, n: usize) -> Result<Vec<T>, DeckError> {
+    match v {
+        PerEngine::All(x) => Ok(vec![x.clone(); n]),
+        PerEngine::Each(xs) if xs.len() == n => Ok(xs.clone()),
+        PerEngine::Each(xs) => Err(cx.invalid(path, format!("{} values given for a vehicle with {n} engines", xs.len()))),
+    }
+}
+
+/// A number or a table of symbol-table variables.
+fn quantity(cx: &Ctx, path: &[&str], q: &QuantityInput) -> Result<crate::vehicle::Quantity, DeckError> {
+    match q {
+        QuantityInput::Number(x) => Ok(crate::vehicle::Quantity::Constant(cx.check(path, *x, |_| true, "")?)),
+        QuantityInput::Table(spec) => {
+            let table = crate::table::Table::from_spec(spec).map_err(|e| cx.invalid(path, e.to_string()))?;
+            let args = spec
+                .args
+                .iter()
+                .map(|a| a.parse::<Var>().map_err(|e| cx.invalid(path, format!("table argument: {e}"))))
+                .collect::<Result<Vec<_>, _>>()?;
+            Ok(crate::vehicle::Quantity::Table { table, args })
+        }
+    }
+}
+
+fn resolve_steering(cx: &Ctx, key: &str, st: &SteeringInput) -> Result<(crate::steering::Steering, String), DeckError> {
+    use crate::steering::Steering;
+    use crate::vehicle::Quantity;
+    let path = |k: &'static str| ["phase", key, "steering", k];
+    let q = |k: &'static str, v: &Option<QuantityInput>, default: f64| -> Result<Quantity, DeckError> {
+        v.as_ref().map_or(Ok(Quantity::Constant(default)), |v| quantity(cx, &path(k), v))
+    };
+    const LAWS: [&str; 8] = [
+        "launch_vertical",
+        "pitch_program",
+        "zero_lift",
+        "inertial_velocity",
+        "local_horizontal",
+        "inertial_hold",
+        "body_rates",
+        "fixed",
+    ];
+    let law = match st.law.as_str() {
+        "launch_vertical" => Steering::LaunchVertical,
+        "pitch_program" => Steering::PitchProgram { pitch_deg: q("pitch_deg", &st.pitch_deg, 0.0)?, yaw_deg: q("yaw_deg", &st.yaw_deg, 0.0)? },
+        "zero_lift" => Steering::ZeroLift,
+        "inertial_velocity" => Steering::InertialVelocity,
+        "local_horizontal" => Steering::LocalHorizontal { pitch_deg: q("pitch_deg", &st.pitch_deg, 0.0)?, az_deg: q("az_deg", &st.az_deg, 90.0)? },
+        "inertial_hold" => Steering::InertialHold,
+        "body_rates" => {
+            let w = st.rates_deg_s.ok_or_else(|| cx.invalid(&path("law"), "body_rates needs `rates_deg_s = [p, q, r]`"))?;
+            for x in w {
+                cx.check(&path("rates_deg_s"), x, |v| v.abs() <= 360.0, "exceeds 360 deg/s")?;
+            }
+            Steering::BodyRates(Vector3::from(w).map(f64::to_radians))
+        }
+        "fixed" => {
+            return Err(cx.invalid(&path("law"), "`fixed` attitudes come from guidance commands; for an instantaneous reorientation use pitch_program or local_horizontal with constant angles"));
+        }
+        other => {
+            let s = suggest(other, LAWS);
+            let hint = s.first().map(|s| format!("; did you mean `{s}`?")).unwrap_or_default();
+            return Err(cx.invalid(&path("law"), format!("unknown steering law `{other}` ({}){hint}", LAWS.join(", "))));
+        }
+    };
+    let _ = st.roll_deg;
+    Ok((law, st.law.clone()))
+}
+
+fn resolve_engines(cx: &Ctx, name: &str, v: &VehicleInput) -> Result<Vec<crate::vehicle::Engine>, DeckError> {
+    let mut out = Vec::with_capacity(v.engines.len());
+    for (i, e) in v.engines.iter().enumerate() {
+        let idx = i.to_string();
+        let path = ["vehicle", name, "engines", idx.as_str()];
+        let given = [e.thrust_vac_n.is_some(), e.isp_vac_s.is_some(), e.mass_flow_kg_s.is_some()].iter().filter(|x| **x).count();
+        if given < 2 {
+            return Err(cx.invalid(&path, format!("engine `{}` needs two of thrust_vac_n, isp_vac_s, mass_flow_kg_s to know its flow (it has {given})", e.name)));
+        }
+        let opt = |q: &Option<QuantityInput>| q.as_ref().map(|q| quantity(cx, &path, q)).transpose();
+        let dir = Vector3::from(e.direction_body.unwrap_or([1.0, 0.0, 0.0]));
+        if !(dir.norm() > 1e-9) || !dir.iter().all(|x| x.is_finite()) {
+            return Err(cx.invalid(&path, "direction_body must be a non-zero finite vector"));
+        }
+        out.push(crate::vehicle::Engine {
+            name: e.name.clone(),
+            thrust_vac_n: opt(&e.thrust_vac_n)?,
+            isp_vac_s: opt(&e.isp_vac_s)?,
+            mass_flow_kg_s: opt(&e.mass_flow_kg_s)?,
+            exit_area_m2: cx.check(&path, e.exit_area_m2.unwrap_or(0.0), |x| x >= 0.0, "exit_area_m2 must not be negative")?,
+            direction_body: nalgebra::Unit::new_normalize(dir),
+            location_body_m: Vector3::from(e.location_body_m.unwrap_or([0.0; 3])),
+        });
+    }
+    Ok(out)
 }

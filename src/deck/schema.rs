@@ -74,7 +74,56 @@ pub struct VehicleInput {
     pub cd: Option<f64>,
     #[serde(default)]
     pub first_phase: Option<u32>,
+    /// Propellant on board at the start, kg (for the `propellant_kg` variable and burn-out).
+    #[serde(default)]
+    pub propellant_kg: Option<f64>,
+    #[serde(default)]
+    pub engines: Vec<EngineInput>,
     pub initial: InitialInput,
+}
+
+/// A number or a table of variables.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(untagged)]
+pub enum QuantityInput {
+    Number(f64),
+    Table(crate::table::TableSpec),
+}
+
+/// `[[vehicle.NAME.engines]]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EngineInput {
+    pub name: String,
+    pub thrust_vac_n: Option<QuantityInput>,
+    pub isp_vac_s: Option<QuantityInput>,
+    pub mass_flow_kg_s: Option<QuantityInput>,
+    #[serde(default)]
+    pub exit_area_m2: Option<f64>,
+    #[serde(default)]
+    pub direction_body: Option<[f64; 3]>,
+    #[serde(default)]
+    pub location_body_m: Option<[f64; 3]>,
+}
+
+/// `steering = { law = "...", … }`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SteeringInput {
+    pub law: String,
+    pub pitch_deg: Option<QuantityInput>,
+    pub yaw_deg: Option<QuantityInput>,
+    pub roll_deg: Option<f64>,
+    pub az_deg: Option<QuantityInput>,
+    pub rates_deg_s: Option<[f64; 3]>,
+}
+
+/// A bool for every engine, or one per engine.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(untagged)]
+pub enum PerEngine<T> {
+    All(T),
+    Each(Vec<T>),
 }
 
 /// `[vehicle.NAME.initial.KIND]`: exactly one kind.
@@ -157,6 +206,7 @@ pub struct PhaseInput {
     pub duration_s: Option<f64>,
     pub set_mass_kg: Option<f64>,
     pub jettison_kg: Option<f64>,
+    pub set_propellant_kg: Option<f64>,
     pub next: Option<u32>,
     pub repeat: Option<RepeatInput>,
     pub event_tol_s: Option<f64>,
@@ -168,6 +218,9 @@ pub struct PhaseInput {
     pub wind: Option<WindInput>,
     pub third_bodies: Option<Vec<String>>,
     pub srp: Option<SrpInput>,
+    pub engines_on: Option<PerEngine<bool>>,
+    pub throttle: Option<PerEngine<f64>>,
+    pub steering: Option<SteeringInput>,
 }
 
 /// `wind = { ned_m_s = [n, e, d] }` or `wind = { north_m_s = TABLE, east_m_s = TABLE, … }`;

@@ -1,16 +1,37 @@
-//! Three-degree-of-freedom point-mass translational dynamics.
+//! Three-degree-of-freedom point-mass translational dynamics, coasting or powered.
 
 use super::{DynamicsError, Forces, RunContext};
-use crate::env::atmosphere::Wind;
-use crate::frame::ned_from_earth_fixed;
 use crate::body::CentralBody;
+use crate::env::atmosphere::Wind;
 use crate::frame::geodetic::body_fixed_to_geodetic;
+use crate::frame::ned_from_earth_fixed;
 use crate::integrate::OdeSystem;
-use crate::vars::Sample;
-use nalgebra::Vector3;
+use crate::phase::PropulsionConfig;
+use crate::steering::{LaunchFrame, Steering, SteeringInput};
+use crate::vars::sample::Air;
+use crate::vars::{Derived, Sample, Var};
+use crate::vehicle::Engine;
+use nalgebra::{UnitQuaternion, Vector3};
 
-/// Point-mass equations of motion r̈ = g(r) + a_drag, state `[r (m), v (m/s)]` in the
-/// integration frame. Mass is constant within a phase (coasting flight).
+/// Propulsion and attitude of a phase.
+pub struct Propulsion<'a> {
+    /// The vehicle's engines.
+    pub engines: &'a [Engine],
+    /// Which burn, at which throttle.
+    pub config: &'a PropulsionConfig,
+    /// The attitude law.
+    pub steering: &'a Steering,
+    /// The vehicle's launch frame.
+    pub launch: LaunchFrame,
+    /// Attitude when the law took effect.
+    pub start_attitude: UnitQuaternion<f64>,
+    /// Time the law took effect, s.
+    pub start_t_s: f64,
+}
+
+/// Point-mass equations of motion r̈ = g(r) + a_third + a_srp + a_drag + F_thrust/m, with
+/// ṁ = −Σ flow when powered. State `[r (m), v (m/s)]` in the integration frame, plus `m (kg)`
+/// when any engine burns (so coasting phases stay in second-order form for Gauss–Jackson).
 pub struct PointMass3Dof<'a> {
     /// The central body (rotation, ellipsoid).
     pub body: &'a CentralBody,
@@ -18,11 +39,17 @@ pub struct PointMass3Dof<'a> {
     pub forces: &'a Forces,
     /// Run-wide context (ephemeris, frames).
     pub ctx: &'a RunContext,
-    /// Vehicle mass, kg.
+    /// Vehicle mass while coasting (and at phase start), kg.
     pub mass_kg: f64,
     /// Drag coefficient times reference area, m².
     pub cd_area_m2: f64,
-    /// First atmosphere error met inside the right-hand side (reported after the step).
+    /// Propulsion and steering (`None`: the attitude only follows the velocity, for outputs).
+    pub prop: Option<Propulsion<'a>>,
+    /// Propellant on board at phase start, kg.
+    pub propellant_start_kg: f64,
+    /// Phase start time, s.
+    pub t_phase_start_s: f64,
+    /// First model error met inside the right-hand side (reported after the step).
     pub fault: Option<DynamicsError>,
 }
 
@@ -31,14 +58,42 @@ struct Eval {
     accel_m_s2: Vector3<f64>,
     grav_m_s2: Vector3<f64>,
     drag_m_s2: Vector3<f64>,
-    air: crate::vars::sample::Air,
-    airspeed_m_s: f64,
+    thrust_inertial_n: Vector3<f64>,
+    thrust_n: f64,
+    mass_flow_kg_s: f64,
+    attitude: UnitQuaternion<f64>,
+    air: Air,
+    v_air_m_s: Vector3<f64>,
 }
 
 impl<'a> PointMass3Dof<'a> {
-    /// Dynamics of a vehicle of `mass_kg` with drag area `cd_area_m2` under `forces`.
+    /// Coasting dynamics of a vehicle of `mass_kg` with drag area `cd_area_m2` under `forces`.
     pub fn new(body: &'a CentralBody, forces: &'a Forces, ctx: &'a RunContext, mass_kg: f64, cd_area_m2: f64) -> Self {
-        PointMass3Dof { body, forces, ctx, mass_kg, cd_area_m2, fault: None }
+        PointMass3Dof {
+            body,
+            forces,
+            ctx,
+            mass_kg,
+            cd_area_m2,
+            prop: None,
+            propellant_start_kg: 0.0,
+            t_phase_start_s: 0.0,
+            fault: None,
+        }
+    }
+
+    /// Whether the state carries the mass (any engine burning).
+    pub fn powered(&self) -> bool {
+        self.prop.as_ref().is_some_and(|p| p.config.any_on())
+    }
+
+    /// Dimension of the state vector.
+    pub fn dim(&self) -> usize {
+        if self.powered() {
+            7
+        } else {
+            6
+        }
     }
 
     fn note(&mut self, e: impl Into<DynamicsError>) {
@@ -47,29 +102,42 @@ impl<'a> PointMass3Dof<'a> {
         }
     }
 
+    fn mass_of(&self, y: &[f64]) -> f64 {
+        if y.len() > 6 {
+            y[6]
+        } else {
+            self.mass_kg
+        }
+    }
+
     #[inline]
-    fn evaluate(&mut self, t: f64, r: &Vector3<f64>, v: &Vector3<f64>, need_air: bool) -> Eval {
-        let grav = self.forces.gravity.acceleration(t, r, self.body);
+    fn evaluate(&mut self, t: f64, y: &[f64], need_air: bool) -> Eval {
+        let r = Vector3::new(y[0], y[1], y[2]);
+        let v = Vector3::new(y[3], y[4], y[5]);
+        let mass = self.mass_of(y);
+        let grav = self.forces.gravity.acceleration(t, &r, self.body);
         let mut accel = grav;
         if !self.forces.third_bodies.is_empty() {
-            match self.forces.third_body_accel(self.ctx, t, r) {
+            match self.forces.third_body_accel(self.ctx, t, &r) {
                 Ok(a) => accel += a,
                 Err(e) => self.note(e),
             }
         }
         if self.forces.srp.is_some() {
-            match self.forces.srp_accel(self.ctx, self.body, t, r, v, self.mass_kg) {
+            match self.forces.srp_accel(self.ctx, self.body, t, &r, &v, mass) {
                 Ok(a) => accel += a,
                 Err(e) => self.note(e),
             }
         }
-        let mut drag = Vector3::zeros();
-        let mut air = crate::vars::sample::Air::default();
-        let mut airspeed = 0.0;
+        let powered = self.powered();
+        let need_air = need_air || powered || (self.forces.drag && self.cd_area_m2 > 0.0);
+        let mut air = Air::default();
+        let mut v_air = if self.forces.corotating { self.body.relative_velocity(&r, &v) } else { v };
+        let mut alt_m = f64::NAN;
         if need_air && self.forces.atmosphere.is_some() {
-            let mut v_air = if self.forces.corotating { self.body.relative_velocity(r, v) } else { *v };
-            let r_bf = self.body.rotation.to_body_fixed(t, r);
+            let r_bf = self.body.rotation.to_body_fixed(t, &r);
             let geo = body_fixed_to_geodetic(&r_bf, &self.body.ellipsoid);
+            alt_m = geo.alt_m;
             if !matches!(self.forces.wind, Wind::None) {
                 let w = self.forces.wind.wind_ned_m_s(geo.alt_m);
                 if !w.iter().all(|x| x.is_finite()) {
@@ -78,29 +146,103 @@ impl<'a> PointMass3Dof<'a> {
                 let w_bf = ned_from_earth_fixed(geo.lat_rad, geo.lon_rad).matrix().transpose() * Vector3::from(w);
                 v_air -= self.body.rotation.to_inertial(t, &w_bf);
             }
-            airspeed = v_air.norm();
             match self.forces.air(geo.alt_m) {
                 Ok(a) => air = a,
                 Err(e) => self.note(e),
             }
-            if self.forces.drag && self.cd_area_m2 > 0.0 && air.density_kg_m3 > 0.0 {
-                drag = v_air * (-0.5 * air.density_kg_m3 * airspeed * self.cd_area_m2 / self.mass_kg);
-            }
         }
-        Eval { accel_m_s2: accel + drag, grav_m_s2: grav, drag_m_s2: drag, air, airspeed_m_s: airspeed }
+        let airspeed = v_air.norm();
+        let mut drag = Vector3::zeros();
+        if self.forces.drag && self.cd_area_m2 > 0.0 && air.density_kg_m3 > 0.0 {
+            drag = v_air * (-0.5 * air.density_kg_m3 * airspeed * self.cd_area_m2 / mass);
+        }
+        let mut attitude = UnitQuaternion::identity();
+        let mut thrust_inertial = Vector3::zeros();
+        let mut thrust_n = 0.0;
+        let mut mass_flow = 0.0;
+        if let Some(p) = &self.prop {
+            let propellant = self.propellant_start_kg - (self.mass_kg - mass);
+            let (t0, mach) = (self.t_phase_start_s, if air.speed_of_sound_m_s > 0.0 { airspeed / air.speed_of_sound_m_s } else { 0.0 });
+            let body = self.body;
+            let mut lookup = |var: Var| -> f64 {
+                match var {
+                    Var::TimeS => t,
+                    Var::TimeMin => t / 60.0,
+                    Var::PhaseTimeS => t - t0,
+                    Var::Mass => mass,
+                    Var::Propellant => propellant,
+                    Var::Alt if alt_m.is_finite() => alt_m,
+                    Var::AltKm if alt_m.is_finite() => alt_m / 1e3,
+                    Var::Mach => mach,
+                    Var::Airspeed => airspeed,
+                    Var::DynPressure => 0.5 * air.density_kg_m3 * airspeed * airspeed,
+                    other => {
+                        let s = Sample::kinematic(t, t0, r, v, mass);
+                        other.eval(&Derived::new(&s, body))
+                    }
+                }
+            };
+            let input = SteeringInput {
+                dt_s: t - p.start_t_s,
+                r_m: &r,
+                v_m_s: &v,
+                v_air_m_s: &v_air,
+                launch: &p.launch,
+                start: &p.start_attitude,
+                pole: &Vector3::z(),
+            };
+            attitude = p.steering.attitude(&input, &mut lookup);
+            if p.config.any_on() {
+                let mut f_body = Vector3::zeros();
+                for (i, e) in p.engines.iter().enumerate() {
+                    if !p.config.engines_on[i] {
+                        continue;
+                    }
+                    let out = e.output(p.config.throttle[i], air.pressure_pa, &mut lookup);
+                    f_body += out.force_body_n;
+                    thrust_n += out.thrust_n;
+                    mass_flow += out.mass_flow_kg_s;
+                }
+                thrust_inertial = attitude * f_body;
+            }
+        } else if v_air.norm() > 0.0 {
+            attitude = crate::steering::attitude_from_x(&v_air.normalize(), &r.normalize(), &Vector3::z());
+        }
+        Eval {
+            accel_m_s2: accel + drag + thrust_inertial / mass,
+            grav_m_s2: grav,
+            drag_m_s2: drag,
+            thrust_inertial_n: thrust_inertial,
+            thrust_n,
+            mass_flow_kg_s: mass_flow,
+            attitude,
+            air,
+            v_air_m_s: v_air,
+        }
     }
 
     /// The sample (state plus force-model outputs) at `t_s` for state `y`.
     pub fn sample(&mut self, t_s: f64, t_phase_start_s: f64, y: &[f64]) -> Sample {
         let r = Vector3::new(y[0], y[1], y[2]);
         let v = Vector3::new(y[3], y[4], y[5]);
-        let e = self.evaluate(t_s, &r, &v, true);
+        let mass = self.mass_of(y);
+        let e = self.evaluate(t_s, y, true);
+        let airspeed = e.v_air_m_s.norm();
+        let x_body = e.attitude * Vector3::x();
+        let alpha_rad = if airspeed > 0.0 { (x_body.dot(&e.v_air_m_s) / airspeed).clamp(-1.0, 1.0).acos() } else { 0.0 };
+        let sensed_inertial = (e.drag_m_s2 * mass + e.thrust_inertial_n) / mass;
         Sample {
             air: e.air,
-            airspeed_m_s: e.airspeed_m_s,
+            airspeed_m_s: airspeed,
             drag_accel_m_s2: e.drag_m_s2.norm(),
             grav_accel_m_s2: e.grav_m_s2.norm(),
-            ..Sample::kinematic(t_s, t_phase_start_s, r, v, self.mass_kg)
+            thrust_n: e.thrust_n,
+            mass_flow_kg_s: e.mass_flow_kg_s,
+            propellant_kg: self.propellant_start_kg - (self.mass_kg - mass),
+            attitude: e.attitude,
+            alpha_rad,
+            sensed_accel_body_m_s2: e.attitude.inverse() * sensed_inertial,
+            ..Sample::kinematic(t_s, t_phase_start_s, r, v, mass)
         }
     }
 }
@@ -108,13 +250,13 @@ impl<'a> PointMass3Dof<'a> {
 impl OdeSystem for PointMass3Dof<'_> {
     #[inline]
     fn rhs(&mut self, t: f64, y: &[f64], dydt: &mut [f64]) {
-        let r = Vector3::new(y[0], y[1], y[2]);
-        let v = Vector3::new(y[3], y[4], y[5]);
-        let need_air = self.forces.drag && self.cd_area_m2 > 0.0;
-        let a = self.evaluate(t, &r, &v, need_air).accel_m_s2;
+        let e = self.evaluate(t, y, false);
         dydt[..3].copy_from_slice(&y[3..6]);
-        dydt[3] = a.x;
-        dydt[4] = a.y;
-        dydt[5] = a.z;
+        dydt[3] = e.accel_m_s2.x;
+        dydt[4] = e.accel_m_s2.y;
+        dydt[5] = e.accel_m_s2.z;
+        if dydt.len() > 6 {
+            dydt[6] = -e.mass_flow_kg_s;
+        }
     }
 }

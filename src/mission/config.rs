@@ -60,7 +60,7 @@ pub enum InitialState {
 }
 
 /// A vehicle's fixed properties and starting point.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, Serialize)]
 pub struct Vehicle {
     /// Name as in the deck.
     pub name: String,
@@ -74,6 +74,11 @@ pub struct Vehicle {
     pub initial: InitialState,
     /// Id of the first phase flown.
     pub first_phase: u32,
+    /// Propellant on board at the start, kg.
+    pub propellant_kg: f64,
+    /// Engines, in deck order.
+    #[serde(skip)]
+    pub engines: Vec<crate::vehicle::Engine>,
 }
 
 /// Output requests.

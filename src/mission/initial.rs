@@ -5,6 +5,7 @@ use crate::body::CentralBody;
 use crate::frame::geodetic::{geodetic_to_body_fixed, Geodetic};
 use crate::frame::ned_from_earth_fixed;
 use crate::vars::elements;
+use crate::steering::LaunchFrame;
 use nalgebra::Vector3;
 
 /// Inertial position (m) and velocity (m/s) at T = 0 in the integration frame, or `None` for a
@@ -33,6 +34,25 @@ pub fn initial_state(init: &InitialState, body: &CentralBody) -> Option<(Vector3
             Some((r, omega.cross(&r)))
         }
         InitialState::FromVehicle { .. } => None,
+    }
+}
+
+/// The launch frame of a vehicle: for a pad, the geodetic vertical at the pad and the firing
+/// azimuth; otherwise the geocentric vertical and the Earth-relative velocity's direction.
+pub fn launch_frame(init: &InitialState, body: &CentralBody, r0: &Vector3<f64>, v0: &Vector3<f64>) -> LaunchFrame {
+    match *init {
+        InitialState::Pad { lat_rad, lon_rad, azimuth_rad, .. } => {
+            let ned = ned_from_earth_fixed(lat_rad, lon_rad);
+            let m = ned.matrix().transpose();
+            let up_bf = m * Vector3::new(0.0, 0.0, -1.0);
+            let dr_bf = m * Vector3::new(azimuth_rad.cos(), azimuth_rad.sin(), 0.0);
+            LaunchFrame::new(body.rotation.to_inertial(0.0, &up_bf), body.rotation.to_inertial(0.0, &dr_bf))
+        }
+        _ => {
+            let v_rel = body.relative_velocity(r0, v0);
+            let toward = if v_rel.norm() > 1e-6 { v_rel } else { Vector3::z().cross(r0) };
+            LaunchFrame::new(*r0, toward)
+        }
     }
 }
 

@@ -6,5 +6,5 @@ mod initial;
 pub mod run;
 
 pub use config::{InitialState, IntegrationFrame, Mission, OutputConfig, Vehicle};
-pub use initial::initial_state;
+pub use initial::{initial_state, launch_frame};
 pub use run::{run, PhaseEventKind, PhaseEventRecord, RunError, RunSummary, Sink, VehicleFinal};

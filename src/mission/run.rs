@@ -3,7 +3,9 @@
 //! print interrupts.
 
 use super::{initial_state, Mission};
-use crate::dynamics::{build_forces, DynamicsError, PointMass3Dof, RunContext};
+use crate::dynamics::{build_forces, DynamicsError, PointMass3Dof, Propulsion, RunContext};
+use crate::steering::LaunchFrame;
+use nalgebra::UnitQuaternion;
 use crate::integrate::{IntegrateError, Integrator, StepOutcome};
 use crate::phase::locate::illinois;
 use crate::phase::{Criterion, MassChange, Phase};
@@ -257,6 +259,22 @@ fn flight_order(mission: &Mission) -> Vec<usize> {
     order
 }
 
+/// A vehicle's state between phases.
+struct FlightState {
+    /// Time since T = 0, s.
+    t: f64,
+    /// Position (m) and velocity (m/s), integration frame.
+    rv: [f64; 6],
+    /// Mass, kg.
+    mass: f64,
+    /// Propellant remaining, kg.
+    propellant: f64,
+    /// Attitude at the end of the last phase, body → integration frame.
+    attitude: UnitQuaternion<f64>,
+    /// The vehicle's launch frame.
+    launch: LaunchFrame,
+}
+
 struct RepeatFrame {
     start: u32,
     through: u32,
@@ -276,9 +294,16 @@ fn fly(
     let mission = env.mission;
     let vehicle = &mission.vehicles[vi];
     let name = vehicle.name.as_str();
-    let (mut t, r0, v0) = start;
-    let mut y = [r0.x, r0.y, r0.z, v0.x, v0.y, v0.z];
-    let mut mass = vehicle.mass_kg;
+    let (t0, r0, v0) = start;
+    let launch = super::launch_frame(&vehicle.initial, &mission.body, &r0, &v0);
+    let mut st = FlightState {
+        t: t0,
+        rv: [r0.x, r0.y, r0.z, v0.x, v0.y, v0.z],
+        mass: vehicle.mass_kg,
+        propellant: vehicle.propellant_kg,
+        attitude: crate::steering::attitude_from_x(&launch.up, &-launch.downrange, &launch.crossrange()),
+        launch,
+    };
     let mut phase_id = vehicle.first_phase;
     let mut changes = 0u32;
     let mut repeats: Vec<RepeatFrame> = Vec::new();
@@ -295,8 +320,9 @@ fn fly(
             }
         }
         if let Some(change) = phase.mass_change {
+            let mass = st.mass;
             let before = mass;
-            mass = match change {
+            st.mass = match change {
                 MassChange::SetKg(m) => m,
                 MassChange::JettisonKg(dm) => {
                     if dm >= mass {
@@ -311,21 +337,25 @@ fn fly(
                 }
             };
             let ev = PhaseEventRecord {
-                t_s: t,
+                t_s: st.t,
                 vehicle: name.into(),
                 phase: phase.id,
                 kind: PhaseEventKind::Jettison,
                 criterion: None,
-                detail: Some(format!("mass {before} kg -> {mass} kg")),
+                detail: Some(format!("mass {before} kg -> {} kg", st.mass)),
             };
             emit(sink, summary, ev)?;
         }
-        separations.push(((vi, phase.id), (t, Vector3::new(y[0], y[1], y[2]), Vector3::new(y[3], y[4], y[5]))));
+        if let Some(p) = phase.set_propellant_kg {
+            st.propellant = p;
+        }
+        let y = st.rv;
+        separations.push(((vi, phase.id), (st.t, Vector3::new(y[0], y[1], y[2]), Vector3::new(y[3], y[4], y[5]))));
         emit(
             sink,
             summary,
             PhaseEventRecord {
-                t_s: t,
+                t_s: st.t,
                 vehicle: name.into(),
                 phase: phase.id,
                 kind: PhaseEventKind::PhaseStart,
@@ -333,15 +363,15 @@ fn fly(
                 detail: None,
             },
         )?;
-        let ended = fly_phase(env, vehicle, phase, &mut t, &mut y, mass, sink, summary)?;
-        let text = ended.iter().map(|&i| phase.criteria_text[i].clone()).collect::<Vec<_>>().join("; ");
+        let ended = fly_phase(env, vehicle, phase, &mut st, sink, summary)?;
+        let text = ended.join("; ");
         let next = next_phase(phase, &mut repeats);
         let detail = next.map(|n| format!("next phase {n}"));
         emit(
             sink,
             summary,
             PhaseEventRecord {
-                t_s: t,
+                t_s: st.t,
                 vehicle: name.into(),
                 phase: phase.id,
                 kind: PhaseEventKind::PhaseEnd,
@@ -350,13 +380,13 @@ fn fly(
             },
         )?;
         let Some(next) = next else {
-            let derived = sample_at(env, vehicle, phase, t, t, &y, mass)?;
+            let derived = sample_at(env, vehicle, phase, &st)?;
             sink.print_point(&PrintPoint { vehicle: name, phase: phase.id, d: &derived })?;
             emit(
                 sink,
                 summary,
                 PhaseEventRecord {
-                    t_s: t,
+                    t_s: st.t,
                     vehicle: name.into(),
                     phase: phase.id,
                     kind: PhaseEventKind::RunEnd,
@@ -364,11 +394,12 @@ fn fly(
                     detail: None,
                 },
             )?;
+            let y = st.rv;
             return Ok(VehicleFinal {
-                t_s: t,
+                t_s: st.t,
                 r_m: [y[0], y[1], y[2]],
                 v_m_s: [y[3], y[4], y[5]],
-                mass_kg: mass,
+                mass_kg: st.mass,
                 phase: phase.id,
             });
         };
@@ -395,24 +426,17 @@ fn next_phase(phase: &Phase, repeats: &mut Vec<RepeatFrame>) -> Option<u32> {
     phase.next
 }
 
-fn sample_at(
-    env: &Env,
-    vehicle: &super::Vehicle,
-    phase: &Phase,
-    t: f64,
-    t0: f64,
-    y: &[f64],
-    mass: f64,
-) -> Result<Derived, RunError> {
+fn sample_at(env: &Env, vehicle: &super::Vehicle, phase: &Phase, st: &FlightState) -> Result<Derived, RunError> {
     let mission = env.mission;
     let forces = build_forces(&phase.forces, &mission.body).map_err(|source| RunError::Model {
         vehicle: vehicle.name.clone(),
         phase: phase.id,
-        t_s: t,
+        t_s: st.t,
         source,
     })?;
-    let mut sys = PointMass3Dof::new(&mission.body, &forces, env.ctx, mass, vehicle.cd * vehicle.area_m2);
-    let s = sys.sample(t, t0, y);
+    let mut sys = PointMass3Dof::new(&mission.body, &forces, env.ctx, st.mass, vehicle.cd * vehicle.area_m2);
+    sys.propellant_start_kg = st.propellant;
+    let s = sys.sample(st.t, st.t, &st.rv);
     Ok(Derived::new(&s, &mission.body))
 }
 
@@ -426,51 +450,81 @@ fn clock_target(c: &Criterion, t0: f64) -> Option<f64> {
     }
 }
 
-/// Fly one phase from (`t`, `y`); on return they hold the state at the phase end. Returns the
-/// indices of the criteria that fired (several when they tie).
-#[allow(clippy::too_many_arguments)]
+/// Fly one phase from `st`; on return it holds the state at the phase end. Returns the text of
+/// the criteria that fired (several when they tie).
 fn fly_phase(
     env: &Env,
     vehicle: &super::Vehicle,
     phase: &Phase,
-    t: &mut f64,
-    y: &mut [f64; 6],
-    mass: f64,
+    st: &mut FlightState,
     sink: &mut dyn Sink,
     summary: &mut RunSummary,
-) -> Result<Vec<usize>, RunError> {
+) -> Result<Vec<String>, RunError> {
     let name = vehicle.name.as_str();
-    let t0 = *t;
+    let t0 = st.t;
     let model_err =
         |t_s: f64, source: DynamicsError| RunError::Model { vehicle: name.into(), phase: phase.id, t_s, source };
     let num_err =
         |t_s: f64, source: IntegrateError| RunError::Numerical { vehicle: name.into(), phase: phase.id, t_s, source };
     let mission = env.mission;
     let forces = build_forces(&phase.forces, &mission.body).map_err(|e| model_err(t0, e))?;
-    let mut sys = PointMass3Dof::new(&mission.body, &forces, env.ctx, mass, vehicle.cd * vehicle.area_m2);
+    let mut sys = PointMass3Dof::new(&mission.body, &forces, env.ctx, st.mass, vehicle.cd * vehicle.area_m2);
+    sys.t_phase_start_s = t0;
+    sys.propellant_start_kg = st.propellant;
+    sys.prop = Some(Propulsion {
+        engines: &vehicle.engines,
+        config: &phase.propulsion,
+        steering: &phase.steering,
+        launch: st.launch,
+        start_attitude: st.attitude,
+        start_t_s: t0,
+    });
+    let dim = sys.dim();
+    let mut y = [0.0; 7];
+    y[..6].copy_from_slice(&st.rv);
+    y[6] = st.mass;
+    let y = &mut y[..dim];
     let derive = |sys: &mut PointMass3Dof, tt: f64, yy: &[f64]| Derived::new(&sys.sample(tt, t0, yy), &mission.body);
+    // The phase's criteria, plus burn-out when engines burn.
+    let mut criteria = phase.criteria.clone();
+    let mut texts = phase.criteria_text.clone();
+    if dim == 7 {
+        criteria.push(Criterion { var: Var::Propellant, op: crate::phase::CrossOp::Reach, value: 0.0 });
+        texts.push("propellant_kg reach 0 kg (burn-out)".into());
+    }
+    let fired_text = |idx: Vec<usize>| idx.into_iter().map(|i| texts[i].clone()).collect::<Vec<_>>();
+    let finish = |st: &mut FlightState, sys: &mut PointMass3Dof, t_end: f64, y_end: &[f64]| {
+        let s = sys.sample(t_end, t0, y_end);
+        st.t = t_end;
+        st.rv.copy_from_slice(&y_end[..6]);
+        st.mass = s.mass_kg;
+        st.propellant = s.propellant_kg;
+        st.attitude = s.attitude;
+    };
 
     let d0 = derive(&mut sys, t0, y);
+    st.attitude = d0.s.attitude;
     sink.print_point(&PrintPoint { vehicle: name, phase: phase.id, d: &d0 })?;
-    let n = phase.criteria.len();
-    let g_start: Vec<f64> = phase.criteria.iter().map(|c| c.g(c.var.eval(&d0))).collect();
-    let at_start: Vec<usize> = (0..n).filter(|&i| phase.criteria[i].fires_at_start(g_start[i])).collect();
+    let n = criteria.len();
+    let g_start: Vec<f64> = criteria.iter().map(|c| c.g(c.var.eval(&d0))).collect();
+    let at_start: Vec<usize> = (0..n).filter(|&i| criteria[i].fires_at_start(g_start[i])).collect();
     if !at_start.is_empty() {
-        return Ok(at_start);
+        return Ok(fired_text(at_start));
     }
     // Direction of integration: backwards only when a clock criterion lies in the past.
-    let targets: Vec<Option<f64>> = phase.criteria.iter().map(|c| clock_target(c, t0)).collect();
+    let targets: Vec<Option<f64>> = criteria.iter().map(|c| clock_target(c, t0)).collect();
     let dir = if targets.iter().flatten().any(|&tt| tt > t0) || targets.iter().flatten().all(|&tt| tt >= t0) {
         1.0
     } else {
         -1.0
     };
-    let mut integ = Integrator::new(phase.method, phase.step, 6).map_err(|e| num_err(t0, e))?;
+    let mut integ = Integrator::new(phase.method, phase.step, dim).map_err(|e| num_err(t0, e))?;
     integ.start(&mut sys, t0, y).map_err(|e| num_err(t0, e))?;
     let mut g_prev = g_start.clone();
     let mut next_print = phase.print_interval_s.map(|dt| t0 + dir * dt);
     let mut k_print = 1u64;
-    let mut buf = [0.0; 6];
+    let mut buf = [0.0; 7];
+    let buf = &mut buf[..dim];
     let horizon = dir * f64::MAX;
     loop {
         let mut t_limit = horizon;
@@ -495,11 +549,11 @@ fn fly_phase(
         // Non-clock criteria: sample at the step end and at the maximum check interval inside.
         let mut earliest: Option<(f64, Vec<usize>)> = None;
         let d_end = derive(&mut sys, tb, integ.y());
-        let g_end: Vec<f64> = phase.criteria.iter().map(|c| c.g(c.var.eval(&d_end))).collect();
+        let g_end: Vec<f64> = criteria.iter().map(|c| c.g(c.var.eval(&d_end))).collect();
         let span = (tb - ta).abs();
         let subs =
             if span > phase.max_check_interval_s { (span / phase.max_check_interval_s).ceil() as usize } else { 1 };
-        for (i, c) in phase.criteria.iter().enumerate() {
+        for (i, c) in criteria.iter().enumerate() {
             if targets[i].is_some() {
                 continue;
             }
@@ -510,8 +564,8 @@ fn fly_phase(
                     (tb, g_end[i])
                 } else {
                     let s = ta + (tb - ta) * (k as f64 / subs as f64);
-                    integ.interpolate(s, &mut buf);
-                    (s, c.g(c.var.eval(&derive(&mut sys, s, &buf))))
+                    integ.interpolate(s, buf);
+                    (s, c.g(c.var.eval(&derive(&mut sys, s, buf))))
                 };
                 if c.fires_between(ga, gb, g_start[i]) {
                     bracket = Some((sa, ga, sb, gb));
@@ -547,9 +601,9 @@ fn fly_phase(
                 integ.truncate_last_step(&mut sys, te).map_err(|e| num_err(te, e))?;
             }
             finish_step(summary, &integ);
-            *t = integ.t();
-            y.copy_from_slice(integ.y());
-            return Ok(fired);
+            let (te, ye) = (integ.t(), integ.y());
+            finish(st, &mut sys, te, ye);
+            return Ok(fired_text(fired));
         }
         let at_limit = matches!(outcome, StepOutcome::ReachedLimit) || tb == t_limit;
         if at_limit {
@@ -557,9 +611,8 @@ fn fly_phase(
                 targets.iter().enumerate().filter(|(_, tt)| **tt == Some(tb)).map(|(i, _)| i).collect();
             if !fired.is_empty() {
                 finish_step(summary, &integ);
-                *t = tb;
-                y.copy_from_slice(integ.y());
-                return Ok(fired);
+                finish(st, &mut sys, tb, integ.y());
+                return Ok(fired_text(fired));
             }
             if next_print == Some(tb) {
                 sink.print_point(&PrintPoint { vehicle: name, phase: phase.id, d: &d_end })?;
@@ -588,11 +641,13 @@ fn locate_crossing(
     (a, ga, b, gb): (f64, f64, f64, f64),
     derive: &impl Fn(&mut PointMass3Dof, f64, &[f64]) -> Derived,
 ) -> Result<f64, IntegrateError> {
-    let mut buf = [0.0; 6];
+    let mut buf = [0.0; 7];
+    let dim = integ.dim();
+    let buf = &mut buf[..dim];
     let (t_prev, t_end) = (integ.t_prev(), integ.t());
     let mut g_exact = |tt: f64| -> Result<f64, IntegrateError> {
-        integ.state_at(sys, tt, &mut buf)?;
-        Ok(c.g(c.var.eval(&derive(sys, tt, &buf))))
+        integ.state_at(sys, tt, buf)?;
+        Ok(c.g(c.var.eval(&derive(sys, tt, buf))))
     };
     // The bracket ends came from the interpolant; confirm them on the exact state.
     let ga_x = if a == t_prev { ga } else { g_exact(a)? };

@@ -133,8 +133,24 @@ pub struct Repeat {
     pub through: u32,
 }
 
+/// Engines and throttles of a phase (one entry per engine of the vehicle).
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct PropulsionConfig {
+    /// Whether each engine burns (ignition and cutoff happen at phase changes).
+    pub engines_on: Vec<bool>,
+    /// Throttle of each engine, 0–1.
+    pub throttle: Vec<f64>,
+}
+
+impl PropulsionConfig {
+    /// Whether any engine burns with a positive throttle.
+    pub fn any_on(&self) -> bool {
+        self.engines_on.iter().zip(&self.throttle).any(|(on, t)| *on && *t > 0.0)
+    }
+}
+
 /// One phase, fully resolved.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, Serialize)]
 pub struct Phase {
     /// Numeric id (phases run in ascending id order unless `next` says otherwise).
     pub id: u32,
@@ -153,6 +169,8 @@ pub struct Phase {
     pub criteria_text: Vec<String>,
     /// Mass change at phase start.
     pub mass_change: Option<MassChange>,
+    /// Propellant on board set at phase start (a new stage's load), kg.
+    pub set_propellant_kg: Option<f64>,
     /// The phase that follows; `None` ends the vehicle's flight.
     pub next: Option<u32>,
     /// Forces.
@@ -163,4 +181,11 @@ pub struct Phase {
     pub max_check_interval_s: f64,
     /// Repeat series starting at this phase.
     pub repeat: Option<Repeat>,
+    /// Engines on/off and throttles.
+    pub propulsion: PropulsionConfig,
+    /// The attitude law.
+    #[serde(skip)]
+    pub steering: crate::steering::Steering,
+    /// The attitude law as text, for the header print.
+    pub steering_text: String,
 }

@@ -36,9 +36,15 @@
 //! Foxglove or RViz: the Earth-centred coordinates (~6.4e6 m) jitter in single-precision 3D
 //! views; the chain is composed in double precision first.
 //!
+//! # Threads
+//! The node owns a tokio runtime with one worker (the ros2-client spinner) plus RustDDS's own
+//! event-loop thread; a guidance exchange runs on the caller's thread (`block_on`).
+//!
 //! This module is not the engine: it does not decide what to do on a timeout or an invalid
-//! command (the phase's `TimeoutPolicy` and `Command::validate` do), and it does not build the
-//! state (see [`fill_vehicle_state`]).
+//! command (the phase's `TimeoutPolicy` and `Command::validate` do); it builds wire messages
+//! from the engine's state ([`fill_vehicle_state`]) but not the state itself. Tested against
+//! RustDDS and Eclipse Cyclone DDS 11 peers (Jazzy conventions: the `jazzy` feature of
+//! ros2-client); not tested here against a real rclcpp/rclpy node or a Humble peer.
 
 mod convert;
 mod link;

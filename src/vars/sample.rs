@@ -41,6 +41,18 @@ pub struct Sample {
     pub drag_accel_m_s2: f64,
     /// Magnitude of the gravitational acceleration, m/s².
     pub grav_accel_m_s2: f64,
+    /// Total delivered thrust, N.
+    pub thrust_n: f64,
+    /// Total propellant mass flow, kg/s.
+    pub mass_flow_kg_s: f64,
+    /// Propellant remaining, kg.
+    pub propellant_kg: f64,
+    /// Attitude, body → integration frame.
+    pub attitude: nalgebra::UnitQuaternion<f64>,
+    /// Total angle of attack between body x and the air-relative velocity, rad.
+    pub alpha_rad: f64,
+    /// Sensed (non-gravitational) acceleration in body axes, as an IMU measures it, m/s².
+    pub sensed_accel_body_m_s2: Vector3<f64>,
 }
 
 impl Sample {
@@ -56,6 +68,12 @@ impl Sample {
             airspeed_m_s: 0.0,
             drag_accel_m_s2: 0.0,
             grav_accel_m_s2: 0.0,
+            thrust_n: 0.0,
+            mass_flow_kg_s: 0.0,
+            propellant_kg: 0.0,
+            attitude: nalgebra::UnitQuaternion::identity(),
+            alpha_rad: 0.0,
+            sensed_accel_body_m_s2: Vector3::zeros(),
         }
     }
 

@@ -81,4 +81,10 @@ symbol_table! {
     DynPressure => "q_pa", "Pa", "dynamic pressure ½ρV²", |d| 0.5 * d.s.air.density_kg_m3 * d.s.airspeed_m_s * d.s.airspeed_m_s;
     DragAccel => "drag_accel_m_s2", "m/s²", "magnitude of the aerodynamic drag acceleration", |d| d.s.drag_accel_m_s2;
     GravAccel => "grav_accel_m_s2", "m/s²", "magnitude of the gravitational acceleration", |d| d.s.grav_accel_m_s2;
+    Thrust => "thrust_n", "N", "total delivered thrust of the burning engines", |d| d.s.thrust_n;
+    MassFlow => "mass_flow_kg_s", "kg/s", "total propellant mass flow", |d| d.s.mass_flow_kg_s;
+    Propellant => "propellant_kg", "kg", "propellant remaining on board (burn-out at 0)", |d| d.s.propellant_kg;
+    Alpha => "alpha_deg", "deg", "total angle of attack: body x axis to the air-relative velocity", |d| d.s.alpha_rad.to_degrees();
+    SensedAccel => "sensed_accel_m_s2", "m/s²", "magnitude of the sensed (non-gravitational) acceleration", |d| d.s.sensed_accel_body_m_s2.norm();
+    AxialAccelG => "axial_accel_g", "g0", "sensed acceleration along body x in standard gravities", |d| d.s.sensed_accel_body_m_s2.x / crate::constants::G0_M_S2;
 }
