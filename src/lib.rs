@@ -38,6 +38,8 @@ pub mod vehicle;
 pub mod table;
 /// Epochs and time scales (hifitime at the edges).
 pub mod time;
+/// The ROS 2 co-simulation node (ros2-client on tokio): publishers and the lockstep guidance link.
+pub mod ros;
 /// Open-loop attitude steering laws.
 pub mod steering;
 /// The symbol table of computed variables.

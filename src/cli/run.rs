@@ -1,12 +1,21 @@
-//! `mats run`: fly a deck and write its outputs.
+//! `mats run`: fly a deck and write its outputs: header.txt, print.txt, trajectory.csv,
+//! summary.json and the recording run.mcap (unless `--no-record`).
+//!
+//! Ctrl-C and SIGTERM stop the run at its next step: the outputs written so far are flushed,
+//! the recording is finalized, and the command fails with "stopped on request". A second
+//! signal exits at once (the recording then keeps its completed chunks, without its summary).
 
-use anyhow::{Context, Result};
+use anyhow::{anyhow, Context, Result};
 use mats::mission::run::PrintPoint;
-use mats::mission::{PhaseEventRecord, Sink};
+use mats::mission::{Mission, PhaseEventRecord, RunError, Sink};
 use mats::output::{write_summary, CsvSink, FanOut, TextPrint};
+use mats::record::{Recorder, RecorderSink, RecordingInfo, RecordingStats, SinkOptions};
+use std::collections::BTreeMap;
 use std::fs::File;
 use std::io::{BufWriter, IsTerminal, Write};
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 /// Arguments of `mats run`.
@@ -23,11 +32,18 @@ pub struct RunArgs {
     /// Do not show a progress bar.
     #[arg(long)]
     pub quiet: bool,
+    /// Do not record the run (no run.mcap).
+    #[arg(long, conflicts_with = "record")]
+    pub no_record: bool,
+    /// Write the recording to PATH instead of <out>/run.mcap.
+    #[arg(long, value_name = "PATH")]
+    pub record: Option<PathBuf>,
 }
 
 /// Run `mats run`.
 pub fn main(args: RunArgs) -> Result<()> {
-    run(&args.deck, args.out, &args.overrides, args.quiet)
+    let stop = install_stop_handler()?;
+    run(&args, &stop)
 }
 
 /// Shows a spinner with the simulation time once a run has lasted a second.
@@ -62,10 +78,66 @@ impl Sink for Progress {
     }
 }
 
-fn run(deck: &Path, out: Option<PathBuf>, overrides: &[String], quiet: bool) -> Result<()> {
-    let mission = mats::deck::load_file(deck, overrides)?;
+/// Cancels the run once Ctrl-C or SIGTERM has set the flag.
+struct StopRequest(Arc<AtomicBool>);
+
+impl Sink for StopRequest {
+    fn print_point(&mut self, _p: &PrintPoint) -> std::io::Result<()> {
+        Ok(())
+    }
+    fn event(&mut self, _e: &PhaseEventRecord) -> std::io::Result<()> {
+        Ok(())
+    }
+    fn cancelled(&self) -> bool {
+        self.0.load(Ordering::Relaxed)
+    }
+}
+
+/// Installs the Ctrl-C / SIGTERM handler: the first signal sets the returned flag, a second
+/// one exits at once with status 130.
+fn install_stop_handler() -> Result<Arc<AtomicBool>> {
+    let flag = Arc::new(AtomicBool::new(false));
+    let f = Arc::clone(&flag);
+    ctrlc::set_handler(move || {
+        if f.swap(true, Ordering::Relaxed) {
+            eprintln!("mats: second stop request: exiting now (the recording keeps its completed chunks)");
+            std::process::exit(130);
+        }
+        eprintln!("mats: stop requested: finishing the outputs (again to exit at once)");
+    })
+    .context("installing the Ctrl-C/SIGTERM handler")?;
+    Ok(flag)
+}
+
+/// What the recording says about this run.
+fn recording_info(deck: &Path, deck_text: &str, mission: &Mission, overrides: &[String]) -> RecordingInfo {
+    let mut extra = BTreeMap::new();
+    extra.insert("mission".to_string(), mission.name.clone());
+    extra.insert("frame".to_string(), mission.frame.name().to_string());
+    extra.insert("deck_epoch".to_string(), mission.epoch_text.clone());
+    extra.insert("namespace".to_string(), SinkOptions::default().namespace);
+    RecordingInfo {
+        deck_name: file_name(deck),
+        deck_text: deck_text.to_string(),
+        overrides: overrides.to_vec(),
+        command_line: std::env::args().collect(),
+        mats_version: env!("CARGO_PKG_VERSION").to_string(),
+        epoch: mission.epoch,
+        extra_metadata: extra,
+    }
+}
+
+fn file_name(p: &Path) -> String {
+    p.file_name().map_or_else(|| p.display().to_string(), |f| f.to_string_lossy().into_owned())
+}
+
+fn run(args: &RunArgs, stop: &Arc<AtomicBool>) -> Result<()> {
+    let deck = args.deck.as_path();
+    let deck_text =
+        std::fs::read_to_string(deck).with_context(|| format!("cannot read deck {}", deck.display()))?;
+    let mission = mats::deck::load_str_in(&deck_text, &file_name(deck), &args.overrides, deck.parent())?;
     let stem = deck.file_stem().map_or_else(|| "mission".into(), |s| s.to_string_lossy().into_owned());
-    let dir = out.unwrap_or_else(|| Path::new("out").join(&stem));
+    let dir = args.out.clone().unwrap_or_else(|| Path::new("out").join(&stem));
     std::fs::create_dir_all(&dir).with_context(|| format!("creating output directory {}", dir.display()))?;
     let create = |name: &str| -> Result<BufWriter<File>> {
         let p = dir.join(name);
@@ -78,23 +150,80 @@ fn run(deck: &Path, out: Option<PathBuf>, overrides: &[String], quiet: bool) -> 
     writeln!(print_out)?;
     let mut csv = CsvSink::new(create("trajectory.csv")?, &mission.output.csv_extra)?;
     let mut print = TextPrint::new(print_out, &mission.output.print);
+    let record_path = (!args.no_record).then(|| args.record.clone().unwrap_or_else(|| dir.join("run.mcap")));
+    let mut recorder = match &record_path {
+        Some(path) => {
+            let info = recording_info(deck, &deck_text, &mission, &args.overrides);
+            let rec = Recorder::create(path, &info)?;
+            Some(RecorderSink::new(rec, &mission, &SinkOptions::default())?)
+        }
+        None => None,
+    };
     let mut progress =
-        Progress { started: Instant::now(), bar: None, enabled: !quiet && std::io::stderr().is_terminal() };
+        Progress { started: Instant::now(), bar: None, enabled: !args.quiet && std::io::stderr().is_terminal() };
+    let mut stop_request = StopRequest(Arc::clone(stop));
     let result = {
         let mut fan = FanOut::new();
         fan.push(&mut csv);
         fan.push(&mut print);
+        if let Some(r) = recorder.as_mut() {
+            fan.push(r);
+        }
         fan.push(&mut progress);
+        fan.push(&mut stop_request);
         mats::mission::run(&mission, &mut fan)
     };
     if let Some(bar) = progress.bar.take() {
         bar.finish_and_clear();
     }
-    // Flush whatever was written, whether the run succeeded or not.
-    csv.finish().context("writing trajectory.csv")?;
-    print.finish().context("writing print.txt")?;
-    let summary = result
-        .with_context(|| format!("run of {} stopped; outputs so far are in {}", deck.display(), dir.display()))?;
+    // Flush and finalize everything, whether the run succeeded or not, before reporting.
+    let stopped = stop.load(Ordering::Relaxed);
+    if let (Err(e), Some(r)) = (&result, recorder.as_mut()) {
+        let why = if stopped { format!("stopped on request: {e}") } else { e.to_string() };
+        r.record_error(&why);
+    }
+    let recording = recorder.map(RecorderSink::finish);
+    let csv_done = csv.finish().context("writing trajectory.csv");
+    let print_done = print.finish().context("writing print.txt");
+    let summary = match (result, recording) {
+        (Err(RunError::Cancelled { vehicle, phase, t_s, .. }), Some(Err(e))) => {
+            return Err(anyhow!(e)).context(format!(
+                "the recording failed, so the run was stopped at t = {t_s} s (vehicle `{vehicle}`, phase {phase}); outputs so far are in {}",
+                dir.display()
+            ));
+        }
+        (Err(RunError::Cancelled { vehicle, phase, t_s, .. }), recording) if stopped => {
+            let rec = match recording {
+                Some(Ok(stats)) => format!("; recording {} finalized", describe(&stats)),
+                _ => String::new(),
+            };
+            return Err(anyhow!(
+                "stopped on request at t = {t_s} s (vehicle `{vehicle}`, phase {phase}); outputs so far are in {}{rec}",
+                dir.display()
+            ));
+        }
+        (Err(e), recording) => {
+            if let Some(Err(r)) = recording {
+                eprintln!("mats: the recording failed as well: {:#}", anyhow!(r));
+            }
+            return Err(anyhow!(e)).context(format!(
+                "run of {} stopped; outputs so far are in {}",
+                deck.display(),
+                dir.display()
+            ));
+        }
+        (Ok(_), Some(Err(e))) => {
+            return Err(anyhow!(e)).context("the run finished but its recording failed");
+        }
+        (Ok(summary), recording) => {
+            csv_done?;
+            print_done?;
+            if let Some(Ok(stats)) = recording {
+                eprintln!("recording {}", describe(&stats));
+            }
+            summary
+        }
+    };
     write_summary(&mission, &summary, create("summary.json")?).context("writing summary.json")?;
     for (name, f) in &summary.finals {
         eprintln!(
@@ -104,4 +233,9 @@ fn run(deck: &Path, out: Option<PathBuf>, overrides: &[String], quiet: bool) -> 
     }
     eprintln!("outputs in {} ({} steps, {} rhs evaluations)", dir.display(), summary.steps, summary.rhs_evaluations);
     Ok(())
+}
+
+/// "PATH (N messages, B bytes)".
+fn describe(stats: &RecordingStats) -> String {
+    format!("{} ({} messages, {} bytes)", stats.path.display(), stats.message_count, stats.bytes)
 }

@@ -33,7 +33,13 @@ pub fn header_print(m: &Mission) -> String {
         let _ = writeln!(s, "\nVehicle `{}`", v.name);
         let _ = writeln!(s, "  mass                 {} kg", v.mass_kg);
         let _ = writeln!(s, "  reference area       {} m^2", v.area_m2);
-        let _ = writeln!(s, "  drag coefficient     {}", v.cd);
+        let cd = match &v.cd {
+            crate::vehicle::Quantity::Constant(c) => c.to_string(),
+            crate::vehicle::Quantity::Table { args, .. } => {
+                format!("table of {}", args.iter().map(|a| a.name()).collect::<Vec<_>>().join(", "))
+            }
+        };
+        let _ = writeln!(s, "  drag coefficient     {cd}");
         let _ = writeln!(s, "  first phase          {}", v.first_phase);
         let init = match &v.initial {
             InitialState::Cartesian { r_m, v_m_s } => format!(
@@ -99,6 +105,7 @@ pub fn header_print(m: &Mission) -> String {
             None => {}
         }
         let g = match &p.forces.gravity {
+            GravityConfig::None => "none".to_owned(),
             GravityConfig::Point => "point mass".to_owned(),
             GravityConfig::Zonal { j, r_ref_m } => {
                 format!("zonal J2 = {:e}, J3 = {:e}, J4 = {:e}, R = {r_ref_m} m", j[0], j[1], j[2])

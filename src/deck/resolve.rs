@@ -307,7 +307,13 @@ fn resolve_vehicle(
     let p = |k: &'static str| ["vehicle", name, k];
     let mass_kg = cx.check(&p("mass_kg"), v.mass_kg, |x| x > 0.0, "must be positive (kg)")?;
     let area_m2 = cx.check(&p("area_m2"), v.area_m2.unwrap_or(0.0), |x| x >= 0.0, "must not be negative (m²)")?;
-    let cd = cx.check(&p("cd"), v.cd.unwrap_or(2.2), |x| x >= 0.0, "must not be negative")?;
+    let cd = match &v.cd {
+        None => crate::vehicle::Quantity::Constant(2.2),
+        Some(QuantityInput::Number(x)) => {
+            crate::vehicle::Quantity::Constant(cx.check(&p("cd"), *x, |x| x >= 0.0, "must not be negative")?)
+        }
+        Some(q) => quantity(cx, &p("cd"), q)?,
+    };
     let index = names.iter().position(|n| n == name).expect("name comes from the same map");
     let own: Vec<u32> = phases.iter().filter(|ph| ph.vehicle == index).map(|ph| ph.id).collect();
     let first_phase = match v.first_phase {
@@ -500,6 +506,7 @@ fn default_phase(vehicle: usize, engines: usize) -> Phase {
         propulsion: crate::phase::PropulsionConfig { engines_on: vec![false; engines], throttle: vec![1.0; engines] },
         steering: crate::steering::Steering::LaunchVertical,
         steering_text: "launch_vertical".into(),
+        guidance: None,
     }
 }
 
@@ -545,10 +552,11 @@ fn resolve_phases(
         ph.next = None;
         ph.repeat = None;
         supersede(cx, key, p, &mut ph, body)?;
-        if ph.criteria.is_empty() {
-            return Err(
-                cx.invalid(&["phase", key], "phase has no termination criterion (give `end = [...]` or `duration_s`)")
-            );
+        if ph.criteria.is_empty() && !ph.propulsion.any_on() {
+            return Err(cx.invalid(
+                &["phase", key],
+                "phase has no termination criterion (give `end = [...]` or `duration_s`; a powered phase also ends at burn-out)",
+            ));
         }
         ph.next = p.next;
         if let Some(r) = &p.repeat {
@@ -707,6 +715,9 @@ fn supersede(cx: &Ctx, key: &str, p: &PhaseInput, ph: &mut Phase, body: &Central
         }
         ph.propulsion.throttle = th;
     }
+    if let Some(g) = &p.guidance {
+        ph.guidance = resolve_guidance(cx, key, g, n_engines)?;
+    }
     if let Some(st) = &p.steering {
         let (law, text) = resolve_steering(cx, key, st)?;
         ph.steering = law;
@@ -753,6 +764,7 @@ fn resolve_gravity(cx: &Ctx, key: &str, g: &GravityInput, body: &CentralBody) ->
         }
     };
     match g.model.as_str() {
+        "none" => Ok(GravityConfig::None),
         "point" => {
             for (n, given) in [
                 ("set", g.set.is_some()),
@@ -814,9 +826,9 @@ fn resolve_gravity(cx: &Ctx, key: &str, g: &GravityInput, body: &CentralBody) ->
             Ok(GravityConfig::Harmonics { field, degree, order })
         }
         other => {
-            let s = suggest(other, ["point", "zonal", "harmonics"]);
+            let s = suggest(other, ["none", "point", "zonal", "harmonics"]);
             let hint = s.first().map(|s| format!("; did you mean `{s}`?")).unwrap_or_default();
-            Err(cx.invalid(&path("model"), format!("unknown gravity model `{other}` (point, zonal, harmonics){hint}")))
+            Err(cx.invalid(&path("model"), format!("unknown gravity model `{other}` (none, point, zonal, harmonics){hint}")))
         }
     }
 }
@@ -986,4 +998,36 @@ fn resolve_engines(cx: &Ctx, name: &str, v: &VehicleInput) -> Result<Vec<crate::
         });
     }
     Ok(out)
+}
+
+fn resolve_guidance(cx: &Ctx, key: &str, g: &GuidanceInput, engines: usize) -> Result<Option<crate::phase::GuidanceConfig>, DeckError> {
+    use crate::cosim::{Command, TimeoutPolicy};
+    let path = |k: &'static str| ["phase", key, "guidance", k];
+    if g.enabled == Some(false) {
+        return Ok(None);
+    }
+    let every_s = g.every_s.map(|x| cx.check(&path("every_s"), x, |x| x > 0.0, "must be positive")).transpose()?;
+    let timeout_s = cx.check(&path("timeout_s"), g.timeout_s.unwrap_or(5.0), |x| x >= 0.0, "must not be negative")?;
+    let name = g.on_timeout.clone().unwrap_or_else(|| "abort".into());
+    let policy = match name.as_str() {
+        "abort" => TimeoutPolicy::Abort,
+        "hold" => TimeoutPolicy::Hold,
+        "default" => {
+            let throttle = g.default_throttle.clone().unwrap_or_default();
+            let engine_on = g.default_engines_on.clone().unwrap_or_default();
+            let cmd = Command { throttle, engine_on, ..Command::hold(0) };
+            let cmd = cmd.validate(engines, |_| true).map_err(|e| cx.invalid(&path("default_throttle"), e.to_string()))?;
+            TimeoutPolicy::Default(cmd)
+        }
+        other => {
+            let s = suggest(other, ["abort", "hold", "default"]);
+            let hint = s.first().map(|s| format!("; did you mean `{s}`?")).unwrap_or_default();
+            return Err(cx.invalid(&path("on_timeout"), format!("unknown timeout policy `{other}` (abort, hold, default){hint}")));
+        }
+    };
+    let at_phase_start = g.at_phase_start.unwrap_or(true);
+    if every_s.is_none() && !at_phase_start {
+        return Err(cx.invalid(&["phase", key, "guidance"], "guidance with neither `every_s` nor `at_phase_start` never interrupts"));
+    }
+    Ok(Some(crate::phase::GuidanceConfig { every_s, at_phase_start, timeout_s, policy, policy_name: name }))
 }

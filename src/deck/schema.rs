@@ -71,7 +71,7 @@ pub struct VehicleInput {
     #[serde(default)]
     pub area_m2: Option<f64>,
     #[serde(default)]
-    pub cd: Option<f64>,
+    pub cd: Option<QuantityInput>,
     #[serde(default)]
     pub first_phase: Option<u32>,
     /// Propellant on board at the start, kg (for the `propellant_kg` variable and burn-out).
@@ -221,6 +221,23 @@ pub struct PhaseInput {
     pub engines_on: Option<PerEngine<bool>>,
     pub throttle: Option<PerEngine<f64>>,
     pub steering: Option<SteeringInput>,
+    pub guidance: Option<GuidanceInput>,
+}
+
+/// `guidance = { every_s = 1.0, at_phase_start = true, timeout_s = 5.0, on_timeout = "abort" }`;
+/// `on_timeout = "default"` applies `default_throttle` / `default_engines_on` with the phase's
+/// attitude law.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GuidanceInput {
+    pub every_s: Option<f64>,
+    pub at_phase_start: Option<bool>,
+    pub timeout_s: Option<f64>,
+    pub on_timeout: Option<String>,
+    pub default_throttle: Option<Vec<f64>>,
+    pub default_engines_on: Option<Vec<bool>>,
+    /// `false` turns guidance interrupts off from this phase on.
+    pub enabled: Option<bool>,
 }
 
 /// `wind = { ned_m_s = [n, e, d] }` or `wind = { north_m_s = TABLE, east_m_s = TABLE, … }`;

@@ -18,22 +18,22 @@ use nalgebra::{Matrix3, Vector3};
 #[non_exhaustive]
 pub enum DynamicsError {
     /// The gravity model could not be built.
-    #[error("gravity model: {0}")]
+    #[error("gravity model")]
     Gravity(#[from] GravityError),
     /// The atmosphere model could not be built or evaluated.
-    #[error("atmosphere model: {0}")]
+    #[error("atmosphere model")]
     Atmosphere(#[from] AtmosphereError),
     /// The ephemeris could not be loaded or evaluated.
-    #[error("ephemeris: {0}")]
+    #[error("ephemeris")]
     Ephemeris(#[from] EphemerisError),
     /// A frame rotation could not be built.
-    #[error("frames: {0}")]
+    #[error("frames")]
     Frame(#[from] FrameError),
     /// Solar radiation pressure settings are invalid.
-    #[error("solar radiation pressure: {0}")]
+    #[error("solar radiation pressure")]
     Radiation(#[from] RadiationError),
     /// A table (wind, atmosphere) could not be built.
-    #[error("table: {0}")]
+    #[error("table")]
     Table(#[from] TableError),
     /// A wind table gave a non-finite value (altitude outside the table?).
     #[error("wind table gave a non-finite value at altitude {alt_m} m")]
@@ -78,6 +78,8 @@ impl RunContext {
 
 /// Central-body gravity, dispatched without a virtual call for the common models.
 pub enum CentralGravity {
+    /// No gravity.
+    None,
     /// μ/r².
     Point(PointMass),
     /// Zonal J2–J4; axisymmetric about z, so evaluated directly in inertial axes.
@@ -91,6 +93,7 @@ impl CentralGravity {
     #[inline]
     pub fn acceleration(&self, t_s: f64, r_m: &Vector3<f64>, body: &CentralBody) -> Vector3<f64> {
         match self {
+            CentralGravity::None => Vector3::zeros(),
             CentralGravity::Point(g) => g.acceleration(r_m),
             CentralGravity::Zonal(g) => g.acceleration(r_m),
             CentralGravity::Field(g) => {
@@ -199,6 +202,7 @@ fn opt_fn(spec: &Option<AltitudeTable>) -> Result<Option<atmosphere::AltitudeFn>
 /// Build the force models of a phase about `body`.
 pub fn build_forces(cfg: &ForceConfig, body: &CentralBody) -> Result<Forces, DynamicsError> {
     let gravity = match &cfg.gravity {
+        GravityConfig::None => CentralGravity::None,
         GravityConfig::Point => CentralGravity::Point(PointMass::new(body.mu_m3_s2)?),
         GravityConfig::Zonal { j, r_ref_m } => CentralGravity::Zonal(Zonal::new(body.mu_m3_s2, *r_ref_m, *j)?),
         GravityConfig::Harmonics { field, degree, order } => {

@@ -10,17 +10,17 @@ use crate::phase::PropulsionConfig;
 use crate::steering::{LaunchFrame, Steering, SteeringInput};
 use crate::vars::sample::Air;
 use crate::vars::{Derived, Sample, Var};
-use crate::vehicle::Engine;
+use crate::vehicle::{Engine, Quantity};
 use nalgebra::{UnitQuaternion, Vector3};
 
 /// Propulsion and attitude of a phase.
 pub struct Propulsion<'a> {
     /// The vehicle's engines.
     pub engines: &'a [Engine],
-    /// Which burn, at which throttle.
-    pub config: &'a PropulsionConfig,
-    /// The attitude law.
-    pub steering: &'a Steering,
+    /// Which burn, at which throttle (a guidance command may change it).
+    pub config: PropulsionConfig,
+    /// The attitude law (a guidance command may replace it).
+    pub steering: Steering,
     /// The vehicle's launch frame.
     pub launch: LaunchFrame,
     /// Attitude when the law took effect.
@@ -41,8 +41,10 @@ pub struct PointMass3Dof<'a> {
     pub ctx: &'a RunContext,
     /// Vehicle mass while coasting (and at phase start), kg.
     pub mass_kg: f64,
-    /// Drag coefficient times reference area, m².
-    pub cd_area_m2: f64,
+    /// Drag coefficient (constant or table).
+    pub cd: &'a Quantity,
+    /// Aerodynamic reference area, m².
+    pub area_m2: f64,
     /// Propulsion and steering (`None`: the attitude only follows the velocity, for outputs).
     pub prop: Option<Propulsion<'a>>,
     /// Propellant on board at phase start, kg.
@@ -68,13 +70,21 @@ struct Eval {
 
 impl<'a> PointMass3Dof<'a> {
     /// Coasting dynamics of a vehicle of `mass_kg` with drag area `cd_area_m2` under `forces`.
-    pub fn new(body: &'a CentralBody, forces: &'a Forces, ctx: &'a RunContext, mass_kg: f64, cd_area_m2: f64) -> Self {
+    pub fn new(
+        body: &'a CentralBody,
+        forces: &'a Forces,
+        ctx: &'a RunContext,
+        mass_kg: f64,
+        cd: &'a Quantity,
+        area_m2: f64,
+    ) -> Self {
         PointMass3Dof {
             body,
             forces,
             ctx,
             mass_kg,
-            cd_area_m2,
+            cd,
+            area_m2,
             prop: None,
             propellant_start_kg: 0.0,
             t_phase_start_s: 0.0,
@@ -130,7 +140,8 @@ impl<'a> PointMass3Dof<'a> {
             }
         }
         let powered = self.powered();
-        let need_air = need_air || powered || (self.forces.drag && self.cd_area_m2 > 0.0);
+        let aero = self.forces.drag && self.area_m2 > 0.0;
+        let need_air = need_air || powered || aero;
         let mut air = Air::default();
         let mut v_air = if self.forces.corotating { self.body.relative_velocity(&r, &v) } else { v };
         let mut alt_m = f64::NAN;
@@ -152,36 +163,39 @@ impl<'a> PointMass3Dof<'a> {
             }
         }
         let airspeed = v_air.norm();
+        let mach = if air.speed_of_sound_m_s > 0.0 { airspeed / air.speed_of_sound_m_s } else { 0.0 };
+        let t0 = self.t_phase_start_s;
+        let propellant = self.propellant_start_kg - (self.mass_kg - mass);
+        let body = self.body;
+        // Table arguments: the common ones directly, any other through the symbol table.
+        let mut lookup = |var: Var| -> f64 {
+            match var {
+                Var::TimeS => t,
+                Var::TimeMin => t / 60.0,
+                Var::PhaseTimeS => t - t0,
+                Var::Mass => mass,
+                Var::Propellant => propellant,
+                Var::Alt if alt_m.is_finite() => alt_m,
+                Var::AltKm if alt_m.is_finite() => alt_m / 1e3,
+                Var::Mach => mach,
+                Var::Airspeed => airspeed,
+                Var::DynPressure => 0.5 * air.density_kg_m3 * airspeed * airspeed,
+                other => {
+                    let s = Sample::kinematic(t, t0, r, v, mass);
+                    other.eval(&Derived::new(&s, body))
+                }
+            }
+        };
         let mut drag = Vector3::zeros();
-        if self.forces.drag && self.cd_area_m2 > 0.0 && air.density_kg_m3 > 0.0 {
-            drag = v_air * (-0.5 * air.density_kg_m3 * airspeed * self.cd_area_m2 / mass);
+        if aero && air.density_kg_m3 > 0.0 {
+            let cd_area = self.cd.value(&mut lookup) * self.area_m2;
+            drag = v_air * (-0.5 * air.density_kg_m3 * airspeed * cd_area / mass);
         }
         let mut attitude = UnitQuaternion::identity();
         let mut thrust_inertial = Vector3::zeros();
         let mut thrust_n = 0.0;
         let mut mass_flow = 0.0;
         if let Some(p) = &self.prop {
-            let propellant = self.propellant_start_kg - (self.mass_kg - mass);
-            let (t0, mach) = (self.t_phase_start_s, if air.speed_of_sound_m_s > 0.0 { airspeed / air.speed_of_sound_m_s } else { 0.0 });
-            let body = self.body;
-            let mut lookup = |var: Var| -> f64 {
-                match var {
-                    Var::TimeS => t,
-                    Var::TimeMin => t / 60.0,
-                    Var::PhaseTimeS => t - t0,
-                    Var::Mass => mass,
-                    Var::Propellant => propellant,
-                    Var::Alt if alt_m.is_finite() => alt_m,
-                    Var::AltKm if alt_m.is_finite() => alt_m / 1e3,
-                    Var::Mach => mach,
-                    Var::Airspeed => airspeed,
-                    Var::DynPressure => 0.5 * air.density_kg_m3 * airspeed * airspeed,
-                    other => {
-                        let s = Sample::kinematic(t, t0, r, v, mass);
-                        other.eval(&Derived::new(&s, body))
-                    }
-                }
-            };
             let input = SteeringInput {
                 dt_s: t - p.start_t_s,
                 r_m: &r,
@@ -229,7 +243,8 @@ impl<'a> PointMass3Dof<'a> {
         let e = self.evaluate(t_s, y, true);
         let airspeed = e.v_air_m_s.norm();
         let x_body = e.attitude * Vector3::x();
-        let alpha_rad = if airspeed > 0.0 { (x_body.dot(&e.v_air_m_s) / airspeed).clamp(-1.0, 1.0).acos() } else { 0.0 };
+        // atan2 of |x × v| and x · v keeps full precision near zero (acos does not).
+        let alpha_rad = if airspeed > 0.0 { x_body.cross(&e.v_air_m_s).norm().atan2(x_body.dot(&e.v_air_m_s)) } else { 0.0 };
         let sensed_inertial = (e.drag_m_s2 * mass + e.thrust_inertial_n) / mass;
         Sample {
             air: e.air,

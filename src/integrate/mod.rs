@@ -26,6 +26,10 @@
 //! is larger: it accumulates over the steps, and in orbit the along-track drift that velocity
 //! errors cause amplifies it further.
 //!
+//! RKF7(8)'s error estimate 41/840·(k1 + k11 − k12 − k13) vanishes identically when the
+//! right-hand side does not depend on the state (a pure quadrature, e.g. a thrusting vehicle in
+//! field-free space): cap `max_step_s` or use Dormand–Prince there.
+//!
 //! RKF7(8) propagates the 7th-order solution (as Fehlberg intended), so its error estimate is
 //! the actual local error of the propagated solution, not a bound of a less accurate one. In
 //! double precision its useful range is wide: on a 1-day LEO its position error falls about 7×

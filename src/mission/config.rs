@@ -68,8 +68,9 @@ pub struct Vehicle {
     pub mass_kg: f64,
     /// Aerodynamic reference area, m².
     pub area_m2: f64,
-    /// Drag coefficient (constant).
-    pub cd: f64,
+    /// Drag coefficient: a constant or a table of variables (usually `mach`).
+    #[serde(skip)]
+    pub cd: crate::vehicle::Quantity,
     /// Initial state.
     pub initial: InitialState,
     /// Id of the first phase flown.

@@ -4,7 +4,8 @@
 
 use super::{initial_state, Mission};
 use crate::dynamics::{build_forces, DynamicsError, PointMass3Dof, Propulsion, RunContext};
-use crate::steering::LaunchFrame;
+use crate::cosim::{AttitudeCommand, Command, GuidanceLink, GuidanceQuery, InterruptKind, LinkAnswer, PhaseRequest, TimeoutPolicy};
+use crate::steering::{LaunchFrame, Steering};
 use nalgebra::UnitQuaternion;
 use crate::integrate::{IntegrateError, Integrator, StepOutcome};
 use crate::phase::locate::illinois;
@@ -27,6 +28,14 @@ pub enum PhaseEventKind {
     Separation,
     /// The vehicle's flight ended (last phase over).
     RunEnd,
+    /// A guidance interrupt was serviced (a command applied).
+    Interrupt,
+    /// A guidance query timed out (or the peer disconnected); the phase's policy applied.
+    Timeout,
+    /// A guidance command was invalid and rejected; the phase's policy applied.
+    CommandRejected,
+    /// A guidance command ended the phase or jumped to another phase.
+    Jump,
 }
 
 /// One phase event, as reported to sinks and in `summary.json`.
@@ -90,6 +99,11 @@ pub trait Sink {
     fn print_point(&mut self, p: &PrintPoint) -> std::io::Result<()>;
     /// A phase event.
     fn event(&mut self, e: &PhaseEventRecord) -> std::io::Result<()>;
+    /// A guidance exchange: the query the engine sent and what it did with the answer (the
+    /// command applied, `None` when the policy kept the previous one).
+    fn guidance(&mut self, _query: &GuidanceQuery, _applied: Option<&Command>) -> std::io::Result<()> {
+        Ok(())
+    }
     /// Whether the run should stop now (Ctrl-C, a lost recorder); checked after every step.
     fn cancelled(&self) -> bool {
         false
@@ -101,7 +115,7 @@ pub trait Sink {
 #[non_exhaustive]
 pub enum RunError {
     /// The integrator failed (step below minimum, non-finite state).
-    #[error("vehicle `{vehicle}`, phase {phase}, t = {t_s} s: {source}")]
+    #[error("vehicle `{vehicle}`, phase {phase}, t = {t_s} s")]
     Numerical {
         /// Vehicle.
         vehicle: String,
@@ -113,7 +127,7 @@ pub enum RunError {
         source: IntegrateError,
     },
     /// A force model failed.
-    #[error("vehicle `{vehicle}`, phase {phase}, t = {t_s} s: {source}")]
+    #[error("vehicle `{vehicle}`, phase {phase}, t = {t_s} s")]
     Model {
         /// Vehicle.
         vehicle: String,
@@ -157,8 +171,8 @@ pub enum RunError {
         jettison_kg: f64,
     },
     /// The run-wide models (ephemeris kernel, frames) could not be set up.
-    #[error("setting up the run: {0}")]
-    Setup(DynamicsError),
+    #[error("setting up the run")]
+    Setup(#[source] DynamicsError),
     /// A sink asked the run to stop (Ctrl-C or SIGTERM).
     #[error("vehicle `{vehicle}`, phase {phase}: run stopped at t = {t_s} s on request")]
     Cancelled {
@@ -169,8 +183,25 @@ pub enum RunError {
         /// Time at which it stopped, s.
         t_s: f64,
     },
+    /// Guidance failed and the phase's policy is `abort`.
+    #[error("vehicle `{vehicle}`, phase {phase}, t = {t_s} s: guidance interrupt {sequence}: {reason}; policy abort")]
+    GuidanceAbort {
+        /// Vehicle.
+        vehicle: String,
+        /// Phase.
+        phase: u32,
+        /// Time, s.
+        t_s: f64,
+        /// Interrupt sequence number.
+        sequence: u64,
+        /// What went wrong.
+        reason: String,
+    },
+    /// The guidance link failed outright.
+    #[error("guidance link")]
+    Link(#[from] crate::cosim::LinkError),
     /// A sink could not write.
-    #[error("writing output: {0}")]
+    #[error("writing output")]
     Output(#[from] std::io::Error),
 }
 
@@ -181,12 +212,21 @@ type Separation = (f64, Vector3<f64>, Vector3<f64>);
 struct Env<'a> {
     mission: &'a Mission,
     ctx: &'a RunContext,
+    link: std::cell::RefCell<&'a mut dyn GuidanceLink>,
+    sequence: std::cell::Cell<u64>,
 }
 
-/// Fly every vehicle of the mission; vehicles that separate from another fly after it.
+/// Fly every vehicle of the mission with no external guidance (every interrupt is answered
+/// with a hold command at once).
 pub fn run(mission: &Mission, sink: &mut dyn Sink) -> Result<RunSummary, RunError> {
+    run_with_guidance(mission, sink, &mut crate::cosim::NoGuidance)
+}
+
+/// Fly every vehicle of the mission, servicing guidance interrupts through `link`; vehicles
+/// that separate from another fly after it.
+pub fn run_with_guidance(mission: &Mission, sink: &mut dyn Sink, link: &mut dyn GuidanceLink) -> Result<RunSummary, RunError> {
     let ctx = RunContext::new(mission).map_err(RunError::Setup)?;
-    let env = Env { mission, ctx: &ctx };
+    let env = Env { mission, ctx: &ctx, link: std::cell::RefCell::new(link), sequence: std::cell::Cell::new(0) };
     let mut summary = RunSummary::default();
     let mut separations: Vec<((usize, u32), Separation)> = Vec::new();
     let mut finals: Vec<Option<VehicleFinal>> = vec![None; mission.vehicles.len()];
@@ -363,9 +403,12 @@ fn fly(
                 detail: None,
             },
         )?;
-        let ended = fly_phase(env, vehicle, phase, &mut st, sink, summary)?;
+        let (ended, jump) = fly_phase(env, vehicle, phase, &mut st, sink, summary)?;
         let text = ended.join("; ");
-        let next = next_phase(phase, &mut repeats);
+        let next = match jump {
+            Some(j) => Some(j),
+            None => next_phase(phase, &mut repeats),
+        };
         let detail = next.map(|n| format!("next phase {n}"));
         emit(
             sink,
@@ -434,7 +477,7 @@ fn sample_at(env: &Env, vehicle: &super::Vehicle, phase: &Phase, st: &FlightStat
         t_s: st.t,
         source,
     })?;
-    let mut sys = PointMass3Dof::new(&mission.body, &forces, env.ctx, st.mass, vehicle.cd * vehicle.area_m2);
+    let mut sys = PointMass3Dof::new(&mission.body, &forces, env.ctx, st.mass, &vehicle.cd, vehicle.area_m2);
     sys.propellant_start_kg = st.propellant;
     let s = sys.sample(st.t, st.t, &st.rv);
     Ok(Derived::new(&s, &mission.body))
@@ -459,7 +502,7 @@ fn fly_phase(
     st: &mut FlightState,
     sink: &mut dyn Sink,
     summary: &mut RunSummary,
-) -> Result<Vec<String>, RunError> {
+) -> Result<(Vec<String>, Option<u32>), RunError> {
     let name = vehicle.name.as_str();
     let t0 = st.t;
     let model_err =
@@ -468,18 +511,19 @@ fn fly_phase(
         |t_s: f64, source: IntegrateError| RunError::Numerical { vehicle: name.into(), phase: phase.id, t_s, source };
     let mission = env.mission;
     let forces = build_forces(&phase.forces, &mission.body).map_err(|e| model_err(t0, e))?;
-    let mut sys = PointMass3Dof::new(&mission.body, &forces, env.ctx, st.mass, vehicle.cd * vehicle.area_m2);
+    let mut sys = PointMass3Dof::new(&mission.body, &forces, env.ctx, st.mass, &vehicle.cd, vehicle.area_m2);
     sys.t_phase_start_s = t0;
     sys.propellant_start_kg = st.propellant;
     sys.prop = Some(Propulsion {
         engines: &vehicle.engines,
-        config: &phase.propulsion,
-        steering: &phase.steering,
+        config: phase.propulsion.clone(),
+        steering: phase.steering.clone(),
         launch: st.launch,
         start_attitude: st.attitude,
         start_t_s: t0,
     });
-    let dim = sys.dim();
+    let guided_engines = phase.guidance.is_some() && !vehicle.engines.is_empty();
+    let dim = if guided_engines { 7 } else { sys.dim() };
     let mut y = [0.0; 7];
     y[..6].copy_from_slice(&st.rv);
     y[6] = st.mass;
@@ -505,11 +549,20 @@ fn fly_phase(
     let d0 = derive(&mut sys, t0, y);
     st.attitude = d0.s.attitude;
     sink.print_point(&PrintPoint { vehicle: name, phase: phase.id, d: &d0 })?;
+    let mut held = Command::hold(0);
+    if let Some(g) = phase.guidance.as_ref().filter(|g| g.at_phase_start) {
+        let out = interrupt(env, vehicle, phase, g, InterruptKind::PhaseStart, &d0, &mut sys, &mut held, sink, summary)?;
+        if let Some(stop) = out {
+            let fin = derive(&mut sys, t0, y);
+            st.attitude = fin.s.attitude;
+            return Ok(stop);
+        }
+    }
     let n = criteria.len();
     let g_start: Vec<f64> = criteria.iter().map(|c| c.g(c.var.eval(&d0))).collect();
     let at_start: Vec<usize> = (0..n).filter(|&i| criteria[i].fires_at_start(g_start[i])).collect();
     if !at_start.is_empty() {
-        return Ok(fired_text(at_start));
+        return Ok((fired_text(at_start), None));
     }
     // Direction of integration: backwards only when a clock criterion lies in the past.
     let targets: Vec<Option<f64>> = criteria.iter().map(|c| clock_target(c, t0)).collect();
@@ -523,6 +576,9 @@ fn fly_phase(
     let mut g_prev = g_start.clone();
     let mut next_print = phase.print_interval_s.map(|dt| t0 + dir * dt);
     let mut k_print = 1u64;
+    let every = phase.guidance.as_ref().and_then(|g| g.every_s);
+    let mut next_interrupt = every.map(|dt| t0 + dir * dt);
+    let mut k_interrupt = 1u64;
     let mut buf = [0.0; 7];
     let buf = &mut buf[..dim];
     let horizon = dir * f64::MAX;
@@ -533,7 +589,7 @@ fn fly_phase(
                 t_limit = *tt;
             }
         }
-        if let Some(tp) = next_print {
+        for tp in [next_print, next_interrupt].into_iter().flatten() {
             if (tp - t_limit) * dir < 0.0 {
                 t_limit = tp;
             }
@@ -603,7 +659,7 @@ fn fly_phase(
             finish_step(summary, &integ);
             let (te, ye) = (integ.t(), integ.y());
             finish(st, &mut sys, te, ye);
-            return Ok(fired_text(fired));
+            return Ok((fired_text(fired), None));
         }
         let at_limit = matches!(outcome, StepOutcome::ReachedLimit) || tb == t_limit;
         if at_limit {
@@ -612,15 +668,136 @@ fn fly_phase(
             if !fired.is_empty() {
                 finish_step(summary, &integ);
                 finish(st, &mut sys, tb, integ.y());
-                return Ok(fired_text(fired));
+                return Ok((fired_text(fired), None));
             }
             if next_print == Some(tb) {
                 sink.print_point(&PrintPoint { vehicle: name, phase: phase.id, d: &d_end })?;
                 k_print += 1;
                 next_print = phase.print_interval_s.map(|dt| t0 + dir * dt * k_print as f64);
             }
+            if next_interrupt == Some(tb) {
+                let g = phase.guidance.as_ref().expect("periodic interrupts come from a guidance config");
+                let out = interrupt(env, vehicle, phase, g, InterruptKind::Periodic, &d_end, &mut sys, &mut held, sink, summary)?;
+                k_interrupt += 1;
+                next_interrupt = every.map(|dt| t0 + dir * dt * k_interrupt as f64);
+                if let Some(stop) = out {
+                    finish_step(summary, &integ);
+                    finish(st, &mut sys, tb, integ.y());
+                    return Ok(stop);
+                }
+                // A command changes the right-hand side: restart (multistep methods rebuild).
+                let yy: Vec<f64> = integ.y().to_vec();
+                integ.start(&mut sys, tb, &yy).map_err(|e| num_err(tb, e))?;
+                g_prev = criteria.iter().map(|c| c.g(c.var.eval(&derive(&mut sys, tb, &yy)))).collect();
+                continue;
+            }
         }
         g_prev = g_end;
+    }
+}
+
+/// Service one guidance interrupt: publish the state (a print point), send the query, validate
+/// and apply the answer or the phase's policy. Returns `Some((criterion text, jump))` when the
+/// command ends the phase.
+#[allow(clippy::too_many_arguments)]
+fn interrupt(
+    env: &Env,
+    vehicle: &super::Vehicle,
+    phase: &Phase,
+    g: &crate::phase::GuidanceConfig,
+    kind: InterruptKind,
+    d: &Derived,
+    sys: &mut PointMass3Dof,
+    held: &mut Command,
+    sink: &mut dyn Sink,
+    summary: &mut RunSummary,
+) -> Result<Option<(Vec<String>, Option<u32>)>, RunError> {
+    let name = vehicle.name.as_str();
+    let t = d.s.t_s;
+    sink.print_point(&PrintPoint { vehicle: name, phase: phase.id, d })?;
+    let sequence = env.sequence.get() + 1;
+    env.sequence.set(sequence);
+    let query = GuidanceQuery {
+        sequence,
+        kind,
+        vehicle: name,
+        phase: phase.id,
+        state: d,
+        attitude: d.s.attitude,
+        body_rates_rad_s: nalgebra::Vector3::zeros(),
+        sensed_accel_body_m_s2: d.s.sensed_accel_body_m_s2,
+    };
+    let answer = env.link.borrow_mut().exchange(&query, g.timeout_s)?;
+    let event = |sink: &mut dyn Sink, summary: &mut RunSummary, kind: PhaseEventKind, detail: String| -> Result<(), RunError> {
+        let ev = PhaseEventRecord { t_s: t, vehicle: name.into(), phase: phase.id, kind, criterion: None, detail: Some(detail) };
+        sink.event(&ev)?;
+        summary.events.push(ev);
+        Ok(())
+    };
+    let engines = vehicle.engines.len();
+    let mission = env.mission;
+    let outcome: Result<Command, (PhaseEventKind, String)> = match answer {
+        LinkAnswer::Command(c) if c.sequence != sequence => {
+            Err((PhaseEventKind::CommandRejected, format!("answer carries sequence {} for query {sequence}", c.sequence)))
+        }
+        LinkAnswer::Command(c) => c
+            .validate(engines, |p| mission.phase(p).is_some_and(|q| q.vehicle == phase.vehicle))
+            .map_err(|e| (PhaseEventKind::CommandRejected, e.to_string())),
+        LinkAnswer::Timeout => Err((PhaseEventKind::Timeout, format!("no answer to query {sequence} within {} s", g.timeout_s))),
+        LinkAnswer::Disconnected => Err((PhaseEventKind::Timeout, format!("guidance peer disconnected at query {sequence}"))),
+    };
+    let command = match outcome {
+        Ok(c) => {
+            event(sink, summary, PhaseEventKind::Interrupt, format!("query {sequence} answered"))?;
+            c
+        }
+        Err((kind, reason)) => {
+            event(sink, summary, kind, format!("{reason}; policy {}", g.policy_name))?;
+            match &g.policy {
+                TimeoutPolicy::Abort => {
+                    return Err(RunError::GuidanceAbort { vehicle: name.into(), phase: phase.id, t_s: t, sequence, reason });
+                }
+                TimeoutPolicy::Hold => {
+                    sink.guidance(&query, None)?;
+                    return Ok(None);
+                }
+                TimeoutPolicy::Default(c) => Command { sequence, ..c.clone() },
+            }
+        }
+    };
+    sink.guidance(&query, Some(&command))?;
+    apply_command(&command, d, sys);
+    *held = command.clone();
+    match command.phase_request {
+        PhaseRequest::None => Ok(None),
+        PhaseRequest::EndPhase => {
+            event(sink, summary, PhaseEventKind::Jump, format!("guidance command {sequence} ends the phase"))?;
+            Ok(Some((vec![format!("guidance command {sequence}: end phase")], None)))
+        }
+        PhaseRequest::Jump(to) => {
+            event(sink, summary, PhaseEventKind::Jump, format!("guidance command {sequence} jumps to phase {to}"))?;
+            Ok(Some((vec![format!("guidance command {sequence}: jump to phase {to}")], Some(to))))
+        }
+    }
+}
+
+/// Apply a validated command to the phase's propulsion and steering; it holds until the next.
+fn apply_command(c: &Command, d: &Derived, sys: &mut PointMass3Dof) {
+    let Some(p) = sys.prop.as_mut() else { return };
+    match c.attitude {
+        AttitudeCommand::Hold => {}
+        AttitudeCommand::Quaternion(q) => p.steering = Steering::Fixed(q),
+        AttitudeCommand::BodyRates(w) => {
+            p.start_attitude = d.s.attitude;
+            p.start_t_s = d.s.t_s;
+            p.steering = Steering::BodyRates(w);
+        }
+    }
+    for (i, t) in c.throttle.iter().enumerate() {
+        p.config.throttle[i] = *t;
+    }
+    for (i, on) in c.engine_on.iter().enumerate() {
+        p.config.engines_on[i] = *on;
     }
 }
 

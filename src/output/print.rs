@@ -72,6 +72,10 @@ impl<W: Write> Sink for TextPrint<W> {
             PhaseEventKind::Jettison => "mass change".to_owned(),
             PhaseEventKind::Separation => "separation".to_owned(),
             PhaseEventKind::RunEnd => "end of flight".to_owned(),
+            PhaseEventKind::Interrupt => "guidance interrupt".to_owned(),
+            PhaseEventKind::Timeout => "guidance timeout".to_owned(),
+            PhaseEventKind::CommandRejected => "guidance command rejected".to_owned(),
+            PhaseEventKind::Jump => "guidance phase request".to_owned(),
         };
         let detail = e.detail.as_deref().map(|d| format!(" ({d})")).unwrap_or_default();
         writeln!(self.out, "*** t = {:.9} s  {}  phase {}  {what}{detail}", e.t_s, e.vehicle, e.phase)?;

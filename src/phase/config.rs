@@ -9,6 +9,8 @@ use serde::Serialize;
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum GravityConfig {
+    /// No central-body gravity (test cases in field-free space).
+    None,
     /// Point mass μ/r².
     Point,
     /// Zonal harmonics J2, J3, J4 (unnormalised) about the body's z axis, with reference
@@ -149,6 +151,22 @@ impl PropulsionConfig {
     }
 }
 
+/// Guidance interrupts of a phase: when the engine stops and asks the external node.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct GuidanceConfig {
+    /// Interrupt every this many seconds of simulation time from the phase start; `None`: none.
+    pub every_s: Option<f64>,
+    /// Interrupt when the phase starts.
+    pub at_phase_start: bool,
+    /// Wall-clock time to wait for an answer, s (0: forever).
+    pub timeout_s: f64,
+    /// What happens on a timeout or an invalid answer.
+    #[serde(skip)]
+    pub policy: crate::cosim::TimeoutPolicy,
+    /// The policy's deck name.
+    pub policy_name: String,
+}
+
 /// One phase, fully resolved.
 #[derive(Debug, Clone, Serialize)]
 pub struct Phase {
@@ -188,4 +206,6 @@ pub struct Phase {
     pub steering: crate::steering::Steering,
     /// The attitude law as text, for the header print.
     pub steering_text: String,
+    /// Guidance interrupts.
+    pub guidance: Option<GuidanceConfig>,
 }

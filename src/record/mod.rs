@@ -14,11 +14,17 @@
 //! appended the rosbag2 way; channels `cdr` with `offered_qos_profiles` metadata; the deck and
 //! the overrides attached; a metadata record `mats` with the deck hash, mats version and time
 //! base. `log_time` is simulation time in ns since the mission's T = 0; the absolute epoch and
-//! its time scale are in the metadata. This module does not know what the messages mean and
-//! does not talk to ROS.
+//! its time scale are in the metadata.
+//!
+//! [`RecorderSink`] (in `sink`) is the run loop's sink that turns print points and phase events
+//! into the ROS 2 messages of the contract and records them; [`compare`] reads recorded runs
+//! back and compares them (`mats diff`, `mats rerun`). Apart from those two, this module does
+//! not know what the messages mean; it never talks to ROS.
 
+pub mod compare;
 mod qos;
 mod reader;
+mod sink;
 mod writer;
 
 #[cfg(test)]
@@ -27,6 +33,12 @@ mod tests;
 pub use qos::{Durability, History, Qos, Reliability};
 pub use reader::{
     read_info, read_messages, AttachmentInfo, BagInfo, MessageIter, RecordedMessage, TopicInfo,
+};
+pub use sink::{
+    applied_from_event, body_state, earth_orientation, enu_orientation, event_kind, fill_odometry,
+    sim_time_ns, topic_token, wire_quaternion, Applied, BodyState, RecorderSink, SinkOptions,
+    StateBuilder, CLOCK_QOS, DEFAULT_NAMESPACE, EARTH_FRAME, EVENTS_QOS, LAUNCH_SITE_FRAME,
+    TELEMETRY_QOS, TF_QOS, TF_STATIC_QOS,
 };
 pub use writer::{ChannelId, RecordSink, Recorder, RecorderOptions, RecordingInfo, RecordingStats};
 
@@ -131,6 +143,27 @@ pub enum RecordError {
     ReservedMetadataKey {
         /// The key.
         key: String,
+    },
+    /// A simulation time that a recording cannot hold: before T = 0 (MCAP log times are
+    /// unsigned), not finite, or beyond the i32 seconds of a ROS 2 stamp.
+    #[error(
+        "simulation time {t_s} s cannot be recorded: log times are ns since T = 0 and must lie in 0 s … 2147483647 s (run with --no-record to fly before T = 0)"
+    )]
+    SimTime {
+        /// The time, s since T = 0.
+        t_s: f64,
+    },
+    /// A recorded message could not be decoded as the type its schema names.
+    #[error("{path}: message on {topic} at log time {log_time_ns} ns cannot be decoded")]
+    Decode {
+        /// The file.
+        path: PathBuf,
+        /// Topic of the message.
+        topic: String,
+        /// Its log time, ns since T = 0.
+        log_time_ns: u64,
+        /// The decoding error.
+        source: crate::interface::InterfaceError,
     },
     /// More channels than MCAP ids (65535).
     #[error("a recording holds at most 65535 channels")]

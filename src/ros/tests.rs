@@ -473,7 +473,12 @@ fn dds_replay_republishes_the_recorded_bytes_with_their_timing() {
     use ros2_client::{MessageTypeName, Name, NodeName, NodeOptions};
     let domain = 66;
     let states: Vec<VehicleState> = (0..3)
-        .map(|i| VehicleState { vehicle: "replayed".into(), phase: i, mass_kg: 100.0 + f64::from(i), ..VehicleState::default() })
+        .map(|i| VehicleState {
+            vehicle: "replayed".into(),
+            phase: i,
+            mass_kg: 100.0 + f64::from(i),
+            ..VehicleState::default()
+        })
         .collect();
     // A subscriber on its own participant, as `ros2 topic echo` would be.
     let ctx = dds_context(domain, true).unwrap();
@@ -481,7 +486,11 @@ fn dds_replay_republishes_the_recorded_bytes_with_their_timing() {
     let mut sub_node = ctx.new_node(NodeName::new("/", "replay_listener").unwrap(), opts).unwrap();
     let q = telemetry_qos(Duration::from_millis(50));
     let topic = sub_node
-        .create_topic(&Name::new("/mats/replayed", "state").unwrap(), MessageTypeName::new("mats_msgs", "VehicleState"), &q)
+        .create_topic(
+            &Name::new("/mats/replayed", "state").unwrap(),
+            MessageTypeName::new("mats_msgs", "VehicleState"),
+            &q,
+        )
         .unwrap();
     let sub = sub_node.create_subscription::<VehicleState>(&topic, Some(q)).unwrap();
     let mut node = node_on(domain);

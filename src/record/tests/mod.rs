@@ -1,10 +1,12 @@
 //! Tests of the recorder and reader: shared fixtures here; round trips and conventions in
 //! `round_trip`, crashes and write errors in `failures`, the sample for the Python readers in
-//! `sample`.
+//! `sample`, the run sink in `sink`, the comparison of runs in `compare`.
 
+mod compare;
 mod failures;
 mod round_trip;
 mod sample;
+mod sink;
 
 use super::*;
 use crate::interface::builtin_interfaces::Time;
