@@ -93,3 +93,22 @@ fn val_leo_sh12_rkf78_within_1mm_of_python_reference() {
     assert!(worst_r < 1e-3 && dr_final < 1e-3, "position error above 1 mm:\n{report}");
     assert!(worst_v < 1e-6, "velocity error above 1 µm/s:\n{report}");
 }
+
+#[test]
+fn tmp_explore() {
+    for ov in [
+        vec!["phase.10.rel_tol=1e-14"],
+        vec!["phase.10.rel_tol=1e-13"],
+        vec!["phase.10.max_step_s=100"],
+        vec!["phase.10.integrator=\"gauss_jackson8\"", "phase.10.variable_step=false", "phase.10.step_s=30"],
+        vec!["phase.10.integrator=\"gauss_jackson8\"", "phase.10.variable_step=false", "phase.10.step_s=15"],
+    ] {
+        let ov: Vec<String> = ov.iter().map(|s| s.to_string()).collect();
+        let mission = mats::deck::load_file(&manifest("launch_configs/leo_sh12.toml"), &ov).expect("loads");
+        let mut sink = StateSink::default();
+        let summary = mats::mission::run(&mission, &mut sink).expect("runs");
+        let last = reference().last().cloned().unwrap();
+        let f = &summary.finals[0].1;
+        println!("{ov:?}: {:.3e} m, {} evals", (Vector3::from(f.r_m) - last.1).norm(), summary.rhs_evaluations);
+    }
+}

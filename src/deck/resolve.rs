@@ -190,6 +190,7 @@ pub fn resolve(input: DeckInput, text: &str, file: &str, base_dir: Option<&std::
         max_phase_changes: input.mission.max_phase_changes.unwrap_or(100_000),
         deck_text: String::new(),
         overrides: Vec::new(),
+        commands: resolve_commands(&cx, &input.command)?,
         spk_path: input.ephemeris.as_ref().and_then(|e| e.spk.as_ref()).map(|p| {
             let p = std::path::PathBuf::from(p);
             match base_dir {
@@ -1030,4 +1031,33 @@ fn resolve_guidance(cx: &Ctx, key: &str, g: &GuidanceInput, engines: usize) -> R
         return Err(cx.invalid(&["phase", key, "guidance"], "guidance with neither `every_s` nor `at_phase_start` never interrupts"));
     }
     Ok(Some(crate::phase::GuidanceConfig { every_s, at_phase_start, timeout_s, policy, policy_name: name }))
+}
+
+fn resolve_commands(cx: &Ctx, cmds: &[CommandInput]) -> Result<Vec<crate::cosim::Command>, DeckError> {
+    use crate::cosim::{AttitudeCommand, Command, PhaseRequest};
+    let mut out: Vec<Command> = Vec::with_capacity(cmds.len());
+    for (i, c) in cmds.iter().enumerate() {
+        let idx = i.to_string();
+        let path = ["command", idx.as_str()];
+        if out.iter().any(|o| o.sequence == c.sequence) {
+            return Err(cx.invalid(&path, format!("two commands for interrupt {}", c.sequence)));
+        }
+        let attitude = match (c.attitude_quat, c.body_rates_deg_s) {
+            (Some(_), Some(_)) => return Err(cx.invalid(&path, "give attitude_quat or body_rates_deg_s, not both")),
+            (Some([w, x, y, z]), None) => Command::from_raw_quaternion(w, x, y, z),
+            (None, Some(r)) => AttitudeCommand::BodyRates(Vector3::from(r).map(f64::to_radians)),
+            (None, None) => AttitudeCommand::Hold,
+        };
+        let phase_request = match (c.end_phase, c.jump_to_phase) {
+            (Some(true), Some(_)) => return Err(cx.invalid(&path, "give end_phase or jump_to_phase, not both")),
+            (_, Some(p)) => PhaseRequest::Jump(p),
+            (Some(true), None) => PhaseRequest::EndPhase,
+            _ => PhaseRequest::None,
+        };
+        let cmd = Command { sequence: c.sequence, attitude, throttle: c.throttle.clone(), engine_on: c.engines_on.clone(), phase_request };
+        // Engine counts and phase ids are checked when the command is applied, like a live one.
+        let cmd = cmd.validate(usize::MAX, |_| true).map_err(|e| cx.invalid(&path, e.to_string()))?;
+        out.push(cmd);
+    }
+    Ok(out)
 }

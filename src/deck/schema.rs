@@ -16,6 +16,9 @@ pub struct DeckInput {
     pub output: Option<OutputInput>,
     #[serde(default)]
     pub ephemeris: Option<EphemerisInput>,
+    /// Offline guidance commands, answered in place of an external node.
+    #[serde(default)]
+    pub command: Vec<CommandInput>,
     pub vehicle: BTreeMap<String, VehicleInput>,
     pub phase: BTreeMap<String, PhaseInput>,
 }
@@ -314,4 +317,22 @@ pub struct AtmosphereInput {
 pub struct EphemerisInput {
     /// Path of a JPL SPK kernel (e.g. de421.bsp); absent = the embedded analytic Sun and Moon.
     pub spk: Option<String>,
+}
+
+/// `[[command]]`: the answer to guidance interrupt `sequence` (1, 2, … in the order the run
+/// raises them). Attitude: `attitude_quat = [w, x, y, z]` (body → integration frame) or
+/// `body_rates_deg_s = [p, q, r]`; `throttle`, `engines_on` per engine; `end_phase = true` or
+/// `jump_to_phase = ID`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CommandInput {
+    pub sequence: u64,
+    pub attitude_quat: Option<[f64; 4]>,
+    pub body_rates_deg_s: Option<[f64; 3]>,
+    #[serde(default)]
+    pub throttle: Vec<f64>,
+    #[serde(default)]
+    pub engines_on: Vec<bool>,
+    pub end_phase: Option<bool>,
+    pub jump_to_phase: Option<u32>,
 }

@@ -124,6 +124,9 @@ pub struct Mission {
     pub deck_text: String,
     /// The `--set` overrides applied, as given.
     pub overrides: Vec<String>,
+    /// Offline guidance commands from the deck (`[[command]]`), by interrupt sequence number.
+    #[serde(skip)]
+    pub commands: Vec<crate::cosim::Command>,
     /// JPL SPK kernel for third bodies and the Sun; `None` uses the embedded analytic Sun and Moon.
     pub spk_path: Option<std::path::PathBuf>,
 }

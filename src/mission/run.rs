@@ -216,10 +216,11 @@ struct Env<'a> {
     sequence: std::cell::Cell<u64>,
 }
 
-/// Fly every vehicle of the mission with no external guidance (every interrupt is answered
-/// with a hold command at once).
+/// Fly every vehicle of the mission with no external guidance: interrupts are answered by the
+/// deck's `[[command]]` script, or with a hold command where it has none.
 pub fn run(mission: &Mission, sink: &mut dyn Sink) -> Result<RunSummary, RunError> {
-    run_with_guidance(mission, sink, &mut crate::cosim::NoGuidance)
+    let mut script = crate::cosim::ScriptedGuidance::new(mission.commands.clone());
+    run_with_guidance(mission, sink, &mut script)
 }
 
 /// Fly every vehicle of the mission, servicing guidance interrupts through `link`; vehicles
