@@ -66,11 +66,8 @@ fn val_leo_sh12_rkf78_within_1mm_of_python_reference() {
     let mut report = Vec::new();
     let (mut worst_r, mut worst_v, mut worst_t) = (0.0_f64, 0.0_f64, 0.0);
     for (t, r_ref, v_ref) in &reference {
-        let (_, r, v) = sink
-            .states
-            .iter()
-            .find(|(ts, _, _)| ts == t)
-            .unwrap_or_else(|| panic!("no print point at t = {t} s"));
+        let (_, r, v) =
+            sink.states.iter().find(|(ts, _, _)| ts == t).unwrap_or_else(|| panic!("no print point at t = {t} s"));
         let (dr, dv) = ((r - r_ref).norm(), (v - v_ref).norm());
         report.push(format!("t = {t:>7} s: |dr| = {dr:.3e} m, |dv| = {dv:.3e} m/s"));
         if dr > worst_r {
@@ -94,21 +91,20 @@ fn val_leo_sh12_rkf78_within_1mm_of_python_reference() {
     assert!(worst_v < 1e-6, "velocity error above 1 µm/s:\n{report}");
 }
 
+/// The reference is good to ~1e-5 m (see its header); Gauss–Jackson 8 at a fixed 15 s step, a
+/// method unrelated to both reference integrators, must land within that.
 #[test]
-fn tmp_explore() {
-    for ov in [
-        vec!["phase.10.rel_tol=1e-14"],
-        vec!["phase.10.rel_tol=1e-13"],
-        vec!["phase.10.max_step_s=100"],
-        vec!["phase.10.integrator=\"gauss_jackson8\"", "phase.10.variable_step=false", "phase.10.step_s=30"],
-        vec!["phase.10.integrator=\"gauss_jackson8\"", "phase.10.variable_step=false", "phase.10.step_s=15"],
-    ] {
-        let ov: Vec<String> = ov.iter().map(|s| s.to_string()).collect();
-        let mission = mats::deck::load_file(&manifest("launch_configs/leo_sh12.toml"), &ov).expect("loads");
-        let mut sink = StateSink::default();
-        let summary = mats::mission::run(&mission, &mut sink).expect("runs");
-        let last = reference().last().cloned().unwrap();
-        let f = &summary.finals[0].1;
-        println!("{ov:?}: {:.3e} m, {} evals", (Vector3::from(f.r_m) - last.1).norm(), summary.rhs_evaluations);
-    }
+fn val_leo_sh12_gauss_jackson8_within_reference_accuracy() {
+    let ov: Vec<String> =
+        ["phase.10.integrator=\"gauss_jackson8\"", "phase.10.variable_step=false", "phase.10.step_s=15"]
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
+    let mission = mats::deck::load_file(&manifest("launch_configs/leo_sh12.toml"), &ov).expect("leo_sh12 loads");
+    let summary = mats::mission::run(&mission, &mut StateSink::default()).expect("leo_sh12 runs");
+    let f = &summary.finals[0].1;
+    let last = reference().pop().expect("rows");
+    let (dr, dv) = ((Vector3::from(f.r_m) - last.1).norm(), (Vector3::from(f.v_m_s) - last.2).norm());
+    println!("gauss_jackson8 fixed 15 s: final |dr| = {dr:.3e} m, |dv| = {dv:.3e} m/s");
+    assert!(dr < 1e-5 && dv < 1e-8, "gauss_jackson8: |dr| = {dr:e} m, |dv| = {dv:e} m/s");
 }

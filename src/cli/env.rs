@@ -179,11 +179,7 @@ fn atmosphere_note(name: &str) -> &'static str {
 
 fn atmosphere_table(a: &AtmosphereArgs) -> Result<String> {
     let model = atmosphere::model_by_name(&a.model)?;
-    let rows = a
-        .alt_m
-        .iter()
-        .map(|&alt| model.state(alt).map(|s| (alt, s)))
-        .collect::<Result<Vec<_>, _>>()?;
+    let rows = a.alt_m.iter().map(|&alt| model.state(alt).map(|s| (alt, s))).collect::<Result<Vec<_>, _>>()?;
     let (lo, hi) = model.valid_range_m();
     let mut t = format!("# atmosphere model {}: {}\n", model.name(), atmosphere_note(model.name()));
     t += &format!("# valid geometric altitude range {lo} m to {hi} m\n");

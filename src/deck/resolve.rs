@@ -897,11 +897,11 @@ fn resolve_wind(cx: &Ctx, key: &str, w: &WindInput) -> Result<WindConfig, DeckEr
             }
             Ok(WindConfig::Constant(v))
         }
-        (None, true) => Ok(WindConfig::Tables {
+        (None, true) => Ok(WindConfig::Tables(Box::new(crate::phase::WindTables {
             north_m_s: altitude_table(cx, &path("north_m_s"), &w.north_m_s)?,
             east_m_s: altitude_table(cx, &path("east_m_s"), &w.east_m_s)?,
             down_m_s: altitude_table(cx, &path("down_m_s"), &w.down_m_s)?,
-        }),
+        }))),
         (None, false) => Ok(WindConfig::None),
     }
 }
@@ -985,7 +985,7 @@ fn resolve_engines(cx: &Ctx, name: &str, v: &VehicleInput) -> Result<Vec<crate::
         }
         let opt = |q: &Option<QuantityInput>| q.as_ref().map(|q| quantity(cx, &path, q)).transpose();
         let dir = Vector3::from(e.direction_body.unwrap_or([1.0, 0.0, 0.0]));
-        if !(dir.norm() > 1e-9) || !dir.iter().all(|x| x.is_finite()) {
+        if dir.norm() <= 1e-9 || !dir.iter().all(|x| x.is_finite()) {
             return Err(cx.invalid(&path, "direction_body must be a non-zero finite vector"));
         }
         out.push(crate::vehicle::Engine {

@@ -233,8 +233,8 @@ pub fn build_forces(cfg: &ForceConfig, body: &CentralBody) -> Result<Forces, Dyn
     let wind = match &cfg.wind {
         WindConfig::None => Wind::None,
         WindConfig::Constant(ned) => Wind::Constant { ned_m_s: *ned },
-        WindConfig::Tables { north_m_s, east_m_s, down_m_s } => {
-            Wind::Profile(WindProfile::new(opt_fn(north_m_s)?, opt_fn(east_m_s)?, opt_fn(down_m_s)?))
+        WindConfig::Tables(w) => {
+            Wind::Profile(WindProfile::new(opt_fn(&w.north_m_s)?, opt_fn(&w.east_m_s)?, opt_fn(&w.down_m_s)?))
         }
     };
     let third_bodies = cfg.third_bodies.iter().map(|&b| ThirdBody { body: b, mu_m3_s2: b.gm_m3_s2() }).collect();

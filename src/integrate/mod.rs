@@ -566,7 +566,7 @@ fn validate(method: Method, control: StepControl, dim: usize) -> Result<(), Inte
             reason: "the state is empty",
         });
     }
-    if method == Method::GaussJackson8 && dim % 2 != 0 {
+    if method == Method::GaussJackson8 && !dim.is_multiple_of(2) {
         return Err(IntegrateError::InvalidDimension {
             method,
             dim,

@@ -484,6 +484,9 @@ fn sample_at(env: &Env, vehicle: &super::Vehicle, phase: &Phase, st: &FlightStat
     Ok(Derived::new(&s, &mission.body))
 }
 
+/// The most criteria a phase can have: four from the deck plus the implicit burn-out.
+const MAX_CRITERIA: usize = 5;
+
 /// Time at which a clock criterion is met, if it is a clock criterion.
 fn clock_target(c: &Criterion, t0: f64) -> Option<f64> {
     match c.var {
@@ -574,7 +577,9 @@ fn fly_phase(
     };
     let mut integ = Integrator::new(phase.method, phase.step, dim).map_err(|e| num_err(t0, e))?;
     integ.start(&mut sys, t0, y).map_err(|e| num_err(t0, e))?;
-    let mut g_prev = g_start.clone();
+    // Criterion values live in fixed arrays: the stepping loop allocates nothing.
+    let mut g_prev = [0.0; MAX_CRITERIA];
+    g_prev[..n].copy_from_slice(&g_start);
     let mut next_print = phase.print_interval_s.map(|dt| t0 + dir * dt);
     let mut k_print = 1u64;
     let every = phase.guidance.as_ref().and_then(|g| g.every_s);
@@ -606,7 +611,10 @@ fn fly_phase(
         // Non-clock criteria: sample at the step end and at the maximum check interval inside.
         let mut earliest: Option<(f64, Vec<usize>)> = None;
         let d_end = derive(&mut sys, tb, integ.y());
-        let g_end: Vec<f64> = criteria.iter().map(|c| c.g(c.var.eval(&d_end))).collect();
+        let mut g_end = [0.0; MAX_CRITERIA];
+        for (g, c) in g_end.iter_mut().zip(&criteria) {
+            *g = c.g(c.var.eval(&d_end));
+        }
         let span = (tb - ta).abs();
         let subs =
             if span > phase.max_check_interval_s { (span / phase.max_check_interval_s).ceil() as usize } else { 1 };
@@ -664,9 +672,9 @@ fn fly_phase(
         }
         let at_limit = matches!(outcome, StepOutcome::ReachedLimit) || tb == t_limit;
         if at_limit {
-            let fired: Vec<usize> =
-                targets.iter().enumerate().filter(|(_, tt)| **tt == Some(tb)).map(|(i, _)| i).collect();
-            if !fired.is_empty() {
+            if targets.contains(&Some(tb)) {
+                let fired: Vec<usize> =
+                    targets.iter().enumerate().filter(|(_, tt)| **tt == Some(tb)).map(|(i, _)| i).collect();
                 finish_step(summary, &integ);
                 finish(st, &mut sys, tb, integ.y());
                 return Ok((fired_text(fired), None));
@@ -687,15 +695,22 @@ fn fly_phase(
                     return Ok(stop);
                 }
                 // A command changes the right-hand side: restart (multistep methods rebuild).
-                let yy: Vec<f64> = integ.y().to_vec();
-                integ.start(&mut sys, tb, &yy).map_err(|e| num_err(tb, e))?;
-                g_prev = criteria.iter().map(|c| c.g(c.var.eval(&derive(&mut sys, tb, &yy)))).collect();
+                let mut yy = [0.0; 7];
+                yy[..dim].copy_from_slice(integ.y());
+                integ.start(&mut sys, tb, &yy[..dim]).map_err(|e| num_err(tb, e))?;
+                let d_now = derive(&mut sys, tb, &yy[..dim]);
+                for (g, c) in g_prev.iter_mut().zip(&criteria) {
+                    *g = c.g(c.var.eval(&d_now));
+                }
                 continue;
             }
         }
         g_prev = g_end;
     }
 }
+
+/// How a guidance command ends a phase: the reason (as criterion text) and the phase to jump to.
+type PhaseStop = (Vec<String>, Option<u32>);
 
 /// Service one guidance interrupt: publish the state (a print point), send the query, validate
 /// and apply the answer or the phase's policy. Returns `Some((criterion text, jump))` when the
@@ -712,7 +727,7 @@ fn interrupt(
     held: &mut Command,
     sink: &mut dyn Sink,
     summary: &mut RunSummary,
-) -> Result<Option<(Vec<String>, Option<u32>)>, RunError> {
+) -> Result<Option<PhaseStop>, RunError> {
     let name = vehicle.name.as_str();
     let t = d.s.t_s;
     sink.print_point(&PrintPoint { vehicle: name, phase: phase.id, d })?;

@@ -305,7 +305,7 @@ pub fn compare(envelope: &Envelope, candidate: &Candidate, tol: &Tolerances) -> 
                 let e = (lo - x).max(x - hi);
                 n_points += 1;
                 n_outside += usize::from(e > tolerance);
-                if worst.map_or(true, |w| e > w.excursion) {
+                if worst.is_none_or(|w| e > w.excursion) {
                     worst = Some(Worst { t_s: t, excursion: e, value: x, lo, hi });
                 }
             }

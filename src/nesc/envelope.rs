@@ -202,7 +202,7 @@ impl Envelope {
         all.sort_by(f64::total_cmp);
         let mut grid_t_s: Vec<f64> = Vec::with_capacity(all.len());
         for t in all {
-            if grid_t_s.last().map_or(true, |&last| t - last > GRID_MERGE_S) {
+            if grid_t_s.last().is_none_or(|&last| t - last > GRID_MERGE_S) {
                 grid_t_s.push(t.clamp(start_s, end_s));
             }
         }

@@ -58,14 +58,18 @@ pub enum WindConfig {
     /// The same NED wind (m/s) at every altitude.
     Constant([f64; 3]),
     /// North, east and down components (m/s) as tables of altitude; a missing one is zero.
-    Tables {
-        /// North component.
-        north_m_s: Option<AltitudeTable>,
-        /// East component.
-        east_m_s: Option<AltitudeTable>,
-        /// Down component.
-        down_m_s: Option<AltitudeTable>,
-    },
+    Tables(Box<WindTables>),
+}
+
+/// North, east and down wind components (m/s) as tables of altitude; a missing one is zero.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct WindTables {
+    /// North component.
+    pub north_m_s: Option<AltitudeTable>,
+    /// East component.
+    pub east_m_s: Option<AltitudeTable>,
+    /// Down component.
+    pub down_m_s: Option<AltitudeTable>,
 }
 
 /// Solar radiation pressure (cannonball) settings.

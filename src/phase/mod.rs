@@ -9,5 +9,5 @@ mod config;
 mod criterion;
 pub mod locate;
 
-pub use config::{GuidanceConfig, PropulsionConfig, AltitudeTable, AtmosphereConfig, AtmosphereTables, ForceConfig, SrpConfig, WindConfig, GravityConfig, MassChange, Phase, Repeat};
+pub use config::{GuidanceConfig, PropulsionConfig, AltitudeTable, AtmosphereConfig, AtmosphereTables, ForceConfig, SrpConfig, WindConfig, WindTables, GravityConfig, MassChange, Phase, Repeat};
 pub use criterion::{Criterion, CrossOp};

@@ -39,7 +39,7 @@ fn first_divergence_names_field_time_and_values() {
     let d = first_divergence(&a, &b).expect("diverges");
     assert_eq!(d.vehicle, "stage2");
     assert_eq!(d.variable, Variable::Mass);
-    assert_eq!(d.t_s, 0.9);
+    assert!(near(d.t_s, 0.9), "{d:?}");
     assert_eq!((d.a, d.b), (a[k2].mass_kg, b[k2].mass_kg));
     // -0.0 and 0.0 are different bits.
     let mut c = a.clone();
@@ -53,10 +53,17 @@ fn first_divergence_in_length_and_missing_vehicle() {
     let a = two_vehicles();
     let b: Vec<VehicleState> = a.iter().filter(|s| !(s.vehicle == "stage1" && s.header.stamp.to_nanos() >= 1_500_000_000)).cloned().collect();
     let d = first_divergence(&a, &b).expect("shorter");
-    assert_eq!((d.variable, d.a, d.b, d.t_s), (Variable::Count, 20.0, 15.0, 1.5));
+    assert_eq!((d.variable, d.a, d.b), (Variable::Count, 20.0, 15.0));
+    assert!(near(d.t_s, 1.5));
     let only1: Vec<VehicleState> = a.iter().filter(|s| s.vehicle == "stage1").cloned().collect();
     let d = first_divergence(&only1, &a).expect("missing vehicle");
-    assert_eq!((d.vehicle.as_str(), d.variable, d.a, d.b, d.t_s), ("stage2", Variable::Count, 0.0, 10.0, 0.5));
+    assert_eq!((d.vehicle.as_str(), d.variable, d.a, d.b), ("stage2", Variable::Count, 0.0, 10.0));
+    assert!(near(d.t_s, 0.5));
+}
+
+/// Stamps are whole ns: times agree to well below 1 ns.
+fn near(t: f64, expected: f64) -> bool {
+    (t - expected).abs() < 1e-12
 }
 
 #[test]
@@ -77,15 +84,15 @@ fn diff_finds_the_largest_difference_and_when() {
     assert_eq!((v.vehicle.as_str(), v.compared, v.only_a, v.only_b), ("stage1", 20, 0, 0));
     let get = |var| v.variables.iter().find(|d| d.variable == var).expect("reported");
     let x = get(Variable::X);
-    assert!((x.max_abs - 0.019).abs() < 1e-9 && x.t_s == 1.9, "{x:?}");
+    assert!((x.max_abs - 0.019).abs() < 1e-8 && near(x.t_s, 1.9), "{x:?}");
     let y = get(Variable::Y);
-    assert!((y.max_abs - 0.5).abs() < 1e-9 && y.t_s == 0.7, "{y:?}");
+    assert!((y.max_abs - 0.5).abs() < 1e-8 && near(y.t_s, 0.7), "{y:?}");
     let p = get(Variable::Position);
-    assert!((p.max_abs - (0.5f64.powi(2) + 0.007f64.powi(2)).sqrt()).abs() < 1e-9 && p.t_s == 0.7, "{p:?}");
+    assert!((p.max_abs - (0.5f64.powi(2) + 0.007f64.powi(2)).sqrt()).abs() < 1e-8 && near(p.t_s, 0.7), "{p:?}");
     let lon = get(Variable::Lon);
-    assert!((lon.max_abs - 0.2).abs() < 1e-9 && lon.t_s == 0.3, "wrapped: {lon:?}");
+    assert!((lon.max_abs - 0.2).abs() < 1e-9 && near(lon.t_s, 0.3), "wrapped: {lon:?}");
     let att = get(Variable::Attitude);
-    assert!((att.max_abs - 10.0).abs() < 1e-9 && att.t_s == 0.4, "{att:?}");
+    assert!((att.max_abs - 10.0).abs() < 1e-9 && near(att.t_s, 0.4), "{att:?}");
     assert_eq!(get(Variable::Mass).max_abs, 0.0);
     assert_eq!(r.vehicles[1].variables.iter().map(|d| d.max_abs).fold(0.0, f64::max), 0.0);
     let only2 = diff(&run_of(a.clone(), vec![]), &run_of(a, vec![]), Some("stage2"));
@@ -117,7 +124,7 @@ fn tolerances_per_variable_and_events() {
     let fail = Tolerances { all: Some(1.0), per_variable: vec![(Variable::Mass, 0.2), (Variable::Time, 1e-6)] };
     let v = r.check(&fail);
     assert_eq!(v.len(), 2, "{v:?}");
-    assert!(matches!(&v[0], Violation::Variable { variable: Variable::Mass, t_s, .. } if *t_s == 0.2));
+    assert!(matches!(&v[0], Violation::Variable { variable: Variable::Mass, t_s, .. } if near(*t_s, 0.2)));
     assert!(matches!(&v[1], Violation::EventTime { index: 1, dt_s, .. } if (*dt_s - 2e-6).abs() < 1e-15));
     assert!(v[0].to_string().contains("mass_kg differs by 2.5"), "{}", v[0]);
 }

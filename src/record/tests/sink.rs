@@ -126,7 +126,7 @@ fn regress_sink_states_match_the_print_points() {
         assert_eq!(s.altitude_m, d.geo.alt_m);
         assert_eq!(s.velocity_ned_m_s, [d.v_ned_m_s.x, d.v_ned_m_s.y, d.v_ned_m_s.z]);
         assert_eq!(s.mach, d.s.mach());
-        let q = 0.5 * d.s.air.density_kg_m3 * d.s.airspeed_m_s.powi(2);
+        let q = 0.5 * d.s.air.density_kg_m3 * d.s.airspeed_m_s * d.s.airspeed_m_s;
         assert_eq!(s.dynamic_pressure_pa, q);
         assert_eq!(s.time_since_phase_start_s, d.s.t_s - d.s.t_phase_start_s);
         let epoch = m.epoch + hifitime::Duration::from_total_nanoseconds(i128::from(ns));
