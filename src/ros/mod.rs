@@ -52,6 +52,7 @@ mod message;
 mod node;
 mod qos;
 mod replay;
+mod sink;
 mod tf;
 
 #[cfg(test)]
@@ -63,6 +64,7 @@ pub use message::{dds_type_name, RawCdr};
 pub use node::{dds_context, RosNode};
 pub use qos::{clock_qos, command_qos, events_qos, query_qos, telemetry_qos, tf_qos, tf_static_qos};
 pub use replay::{replay, ReplayMessage, ReplayOptions, ReplayStats};
+pub use sink::{RosSink, VehicleLinks};
 pub use tf::{enu_rotation, odometry_from_state, EARTH_FRAME, LOCAL_FRAME};
 
 use std::time::Duration;
