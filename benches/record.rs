@@ -2,15 +2,32 @@
 //! finished file (thread hand-off, chunking, summary, fsync included), per compression, and
 //! the CDR encoding alone as the floor.
 //!
-//! Run: `cargo bench --bench record`.
+//! Then the cost of recording a real run: leo_j2 printed at 1 kHz for 20 s of simulation time
+//! (20 000 print points), flown with the sinks of `mats run` (trajectory.csv and print.txt to
+//! files) with and without the [`RecorderSink`], as the median of 7 alternating runs each:
+//! the overhead in % of the `--no-record` run, and the recording's MB/s.
+//!
+//! With `MATS_BENCH_RSS=1`, also the memory of the `mats` binary over one hour of simulation
+//! time at 1 kHz (3.6 M print points; writes about 6 GB of recording and 1.5 GB of text into a
+//! temporary directory, then deletes them): VmRSS sampled every 0.5 s from /proc and the peak
+//! (VmHWM), with and without `--no-record`.
+//!
+//! Run: `cargo bench --bench record` (add `MATS_BENCH_RSS=1` for the memory probe).
 
-use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use criterion::{black_box, criterion_group, BenchmarkId, Criterion, Throughput};
 use mats::interface::builtin_interfaces::Time;
 use mats::interface::encode_cdr_into;
 use mats::interface::geometry_msgs::Quaternion;
 use mats::interface::mats_msgs::VehicleState;
-use mats::record::{Compression, Qos, Recorder, RecorderOptions, RecordingInfo};
-use std::time::Duration;
+use mats::mission::run::PrintPoint;
+use mats::mission::{Mission, PhaseEventRecord, Sink};
+use mats::output::{CsvSink, FanOut, TextPrint};
+use mats::record::{Compression, Qos, Recorder, RecorderOptions, RecorderSink, RecordingInfo, SinkOptions};
+use std::fs::File;
+use std::io::BufWriter;
+use std::path::Path;
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
 
 const MESSAGES: u64 = 20_000;
 
@@ -96,4 +113,165 @@ fn bench_record(c: &mut Criterion) {
 }
 
 criterion_group!(benches, bench_record);
-criterion_main!(benches);
+
+fn leo_j2(overrides: &[&str]) -> Mission {
+    let deck = Path::new(env!("CARGO_MANIFEST_DIR")).join("launch_configs/leo_j2.toml");
+    let o: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
+    mats::deck::load_file(&deck, &o).expect("leo_j2 loads")
+}
+
+/// leo_j2 printed every 1 ms for `end_s` seconds of simulation time.
+fn leo_j2_1khz(end_s: f64) -> Vec<String> {
+    vec![
+        "phase.10.print_interval_s=0.001".to_string(),
+        format!("phase.10.end=[{{ var = \"t_s\", op = \"reach\", value = {end_s} }}]"),
+    ]
+}
+
+struct Null;
+impl Sink for Null {
+    fn print_point(&mut self, _p: &PrintPoint) -> std::io::Result<()> {
+        Ok(())
+    }
+    fn event(&mut self, _e: &PhaseEventRecord) -> std::io::Result<()> {
+        Ok(())
+    }
+}
+
+/// One run with the `mats run` text sinks (`text`) or none, and the recorder (`record`) or
+/// not; returns the wall time and the recording's size.
+fn timed_run(m: &Mission, dir: &Path, text: bool, record: bool) -> (Duration, u64) {
+    let file = |n: &str| BufWriter::new(File::create(dir.join(n)).expect("creates"));
+    let mut csv = text.then(|| CsvSink::new(file("trajectory.csv"), &m.output.csv_extra).expect("csv"));
+    let mut print = text.then(|| TextPrint::new(file("print.txt"), &m.output.print));
+    let t0 = Instant::now();
+    let mut rec = record.then(|| {
+        let info = RecordingInfo { epoch: m.epoch, ..info() };
+        let r = Recorder::create(dir.join("run.mcap"), &info).expect("creates");
+        RecorderSink::new(r, m, &SinkOptions::default()).expect("sink")
+    });
+    let mut null = Null;
+    {
+        let mut fan = FanOut::new();
+        fan.push(&mut null);
+        if let Some(c) = csv.as_mut() {
+            fan.push(c);
+        }
+        if let Some(p) = print.as_mut() {
+            fan.push(p);
+        }
+        if let Some(r) = rec.as_mut() {
+            fan.push(r);
+        }
+        mats::mission::run(m, &mut fan).expect("runs");
+    }
+    if let Some(c) = csv {
+        c.finish().expect("csv");
+    }
+    if let Some(p) = print {
+        p.finish().expect("print");
+    }
+    let bytes = rec.map_or(0, |r| r.finish().expect("finishes").bytes);
+    (t0.elapsed(), bytes)
+}
+
+fn median(mut v: Vec<Duration>) -> Duration {
+    v.sort();
+    v[v.len() / 2]
+}
+
+/// Recording overhead on a real run (see the module doc).
+fn report_run_overhead() {
+    let o = leo_j2_1khz(20.0);
+    let refs: Vec<&str> = o.iter().map(String::as_str).collect();
+    let m = leo_j2(&refs);
+    let dir = tempfile::tempdir().expect("tempdir");
+    timed_run(&m, dir.path(), true, true); // warm-up
+    let (mut plain, mut recorded, mut bare, mut rec_only) = (vec![], vec![], vec![], vec![]);
+    let mut bytes = 0;
+    for _ in 0..7 {
+        plain.push(timed_run(&m, dir.path(), true, false).0);
+        let (t, b) = timed_run(&m, dir.path(), true, true);
+        recorded.push(t);
+        bytes = b;
+        bare.push(timed_run(&m, dir.path(), false, false).0);
+        rec_only.push(timed_run(&m, dir.path(), false, true).0);
+    }
+    let (plain, recorded, bare, rec_only) = (median(plain), median(recorded), median(bare), median(rec_only));
+    let pct = |a: Duration, b: Duration| 100.0 * (b.as_secs_f64() / a.as_secs_f64() - 1.0);
+    let mb_s = |t: Duration| bytes as f64 / 1e6 / t.as_secs_f64();
+    println!("\nleo_j2 at 1 kHz, 20 s of sim time (20001 print points), median of 7:");
+    println!("  mats run sinks (csv + print), --no-record: {:>8.1} ms", plain.as_secs_f64() * 1e3);
+    println!(
+        "  mats run sinks + recorder:                {:>8.1} ms  overhead {:+.1} %, recording {:.1} MB at {:.1} MB/s",
+        recorded.as_secs_f64() * 1e3,
+        pct(plain, recorded),
+        bytes as f64 / 1e6,
+        mb_s(recorded)
+    );
+    println!("  run loop alone (no sinks):                {:>8.1} ms", bare.as_secs_f64() * 1e3);
+    println!(
+        "  run loop + recorder only:                 {:>8.1} ms  (+{:.2} µs per print point, {:.1} MB/s)",
+        rec_only.as_secs_f64() * 1e3,
+        (rec_only.as_secs_f64() - bare.as_secs_f64()) * 1e6 / 20_001.0,
+        mb_s(rec_only)
+    );
+}
+
+/// VmRSS and VmHWM of `pid` in kB, from /proc.
+fn vm(pid: u32) -> Option<(u64, u64)> {
+    let s = std::fs::read_to_string(format!("/proc/{pid}/status")).ok()?;
+    let kb = |key: &str| {
+        s.lines().find(|l| l.starts_with(key)).and_then(|l| l.split_whitespace().nth(1)).and_then(|n| n.parse().ok())
+    };
+    Some((kb("VmRSS:")?, kb("VmHWM:")?))
+}
+
+/// Memory of the binary over one hour of simulation time at 1 kHz (see the module doc).
+fn report_rss() {
+    let deck = Path::new(env!("CARGO_MANIFEST_DIR")).join("launch_configs/leo_j2.toml");
+    for record in [true, false] {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let mut cmd = Command::new(env!("CARGO_BIN_EXE_mats"));
+        cmd.arg("run").arg(&deck).arg("--out").arg(dir.path()).arg("--quiet");
+        for o in leo_j2_1khz(3600.0) {
+            cmd.arg("--set").arg(o);
+        }
+        if !record {
+            cmd.arg("--no-record");
+        }
+        let t0 = Instant::now();
+        let mut child = cmd.stdout(Stdio::null()).stderr(Stdio::null()).spawn().expect("mats starts");
+        let mut samples: Vec<(f64, u64)> = Vec::new();
+        let mut hwm = 0;
+        while child.try_wait().expect("wait").is_none() {
+            if let Some((rss, peak)) = vm(child.id()) {
+                samples.push((t0.elapsed().as_secs_f64(), rss));
+                hwm = hwm.max(peak);
+            }
+            std::thread::sleep(Duration::from_millis(500));
+        }
+        let wall = t0.elapsed().as_secs_f64();
+        let size = std::fs::metadata(dir.path().join("run.mcap")).map_or(0, |m| m.len());
+        let late: Vec<u64> = samples.iter().filter(|(t, _)| *t > wall * 0.2).map(|(_, r)| *r).collect();
+        println!(
+            "\none hour at 1 kHz, {}: {wall:.1} s wall, peak RSS (VmHWM) {:.1} MB; VmRSS after the first 20 %: {:.1} … {:.1} MB over {} samples; recording {:.2} GB ({:.0} MB/s)",
+            if record { "recorded" } else { "--no-record" },
+            hwm as f64 / 1024.0,
+            late.iter().min().copied().unwrap_or(0) as f64 / 1024.0,
+            late.iter().max().copied().unwrap_or(0) as f64 / 1024.0,
+            late.len(),
+            size as f64 / 1e9,
+            size as f64 / 1e6 / wall
+        );
+    }
+}
+
+fn main() {
+    benches();
+    Criterion::default().configure_from_args().final_summary();
+    report_run_overhead();
+    if std::env::var_os("MATS_BENCH_RSS").is_some() {
+        report_rss();
+    }
+}

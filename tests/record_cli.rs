@@ -91,7 +91,10 @@ fn no_record_and_record_path() {
     assert!(!b.join("run.mcap").exists());
     let info = read_info(&elsewhere).unwrap();
     assert!(info.finalized);
-    assert_eq!(info.attachments.iter().find(|a| a.name == "overrides.txt").unwrap().data, format!("{set}\n").as_bytes());
+    assert_eq!(
+        info.attachments.iter().find(|a| a.name == "overrides.txt").unwrap().data,
+        format!("{set}\n").as_bytes()
+    );
     // --no-record and --record exclude each other.
     let o = mats(&["run", d.to_str().unwrap(), "--no-record", "--record", "x.mcap"]);
     assert!(!o.status.success());

@@ -145,8 +145,7 @@ fn tolerances(args: &[String]) -> Result<Tolerances> {
         match a.split_once('=') {
             Some((name, x)) => {
                 let v = Variable::from_name(name.trim()).ok_or_else(|| {
-                    let names: Vec<&str> =
-                        compare::DIFF_VARIABLES.iter().map(|v| v.name()).chain(["t_s"]).collect();
+                    let names: Vec<&str> = compare::DIFF_VARIABLES.iter().map(|v| v.name()).chain(["t_s"]).collect();
                     anyhow!("--tol {a}: unknown variable `{name}`; known: {}", names.join(", "))
                 })?;
                 tol.per_variable.push((v, number(x, a)?));

@@ -140,6 +140,11 @@ pub fn main(args: EnvArgs) -> Result<()> {
     Ok(())
 }
 
+/// `x` in the shortest exponent form that reads back to the same `f64`, with −0 printed as 0.
+fn sci(x: f64) -> String {
+    format!("{:e}", x + 0.0)
+}
+
 /// "X,Y,Z" → [X, Y, Z].
 fn parse_xyz(s: &str) -> Result<[f64; 3], String> {
     let parts: Vec<&str> = s.split(',').map(str::trim).collect();
@@ -185,10 +190,8 @@ fn atmosphere_table(a: &AtmosphereArgs) -> Result<String> {
     t += &format!("# valid geometric altitude range {lo} m to {hi} m\n");
     t += "alt_m,temperature_k,pressure_pa,density_kg_m3,speed_of_sound_m_s\n";
     for (alt, s) in rows {
-        t += &format!(
-            "{alt},{:e},{:e},{:e},{:e}\n",
-            s.temperature_k, s.pressure_pa, s.density_kg_m3, s.speed_of_sound_m_s
-        );
+        let [t_k, p, rho, a] = [s.temperature_k, s.pressure_pa, s.density_kg_m3, s.speed_of_sound_m_s].map(sci);
+        t += &format!("{alt},{t_k},{p},{rho},{a}\n");
     }
     Ok(t)
 }
@@ -284,7 +287,8 @@ fn gravity_table(g: &GravityArgs) -> Result<String> {
     let mut t = describe_gravity(&spec, field.as_ref());
     t += "x_m,y_m,z_m,ax_m_s2,ay_m_s2,az_m_s2,potential_m2_s2\n";
     for (r, a, u) in rows {
-        t += &format!("{},{},{},{:e},{:e},{:e},{:e}\n", r.x, r.y, r.z, a.x, a.y, a.z, u);
+        let [ax, ay, az, u] = [a.x, a.y, a.z, u].map(sci);
+        t += &format!("{},{},{},{ax},{ay},{az},{u}\n", r.x, r.y, r.z);
     }
     Ok(t)
 }
@@ -326,7 +330,7 @@ fn ephemeris_table(e: &EphemerisArgs) -> Result<String> {
     t += &format!("# axes: {axes}; epoch as tdb seconds past j2000 (2000-01-01 12:00 tdb)\n");
     t += "tdb_s_past_j2000,x_m,y_m,z_m\n";
     for (tdb_s, r) in rows {
-        t += &format!("{tdb_s},{},{},{}\n", r.x, r.y, r.z);
+        t += &format!("{tdb_s},{},{},{}\n", r.x + 0.0, r.y + 0.0, r.z + 0.0);
     }
     Ok(t)
 }

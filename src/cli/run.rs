@@ -133,8 +133,7 @@ fn file_name(p: &Path) -> String {
 
 fn run(args: &RunArgs, stop: &Arc<AtomicBool>) -> Result<()> {
     let deck = args.deck.as_path();
-    let deck_text =
-        std::fs::read_to_string(deck).with_context(|| format!("cannot read deck {}", deck.display()))?;
+    let deck_text = std::fs::read_to_string(deck).with_context(|| format!("cannot read deck {}", deck.display()))?;
     let mission = mats::deck::load_str_in(&deck_text, &file_name(deck), &args.overrides, deck.parent())?;
     let stem = deck.file_stem().map_or_else(|| "mission".into(), |s| s.to_string_lossy().into_owned());
     let dir = args.out.clone().unwrap_or_else(|| Path::new("out").join(&stem));

@@ -314,6 +314,8 @@ struct FlightState {
     attitude: UnitQuaternion<f64>,
     /// The vehicle's launch frame.
     launch: LaunchFrame,
+    /// Everything derived at the end of the last phase flown.
+    end: Option<Derived>,
 }
 
 struct RepeatFrame {
@@ -344,6 +346,7 @@ fn fly(
         propellant: vehicle.propellant_kg,
         attitude: crate::steering::attitude_from_x(&launch.up, &-launch.downrange, &launch.crossrange()),
         launch,
+        end: None,
     };
     let mut phase_id = vehicle.first_phase;
     let mut changes = 0u32;
@@ -424,7 +427,7 @@ fn fly(
             },
         )?;
         let Some(next) = next else {
-            let derived = sample_at(env, vehicle, phase, &st)?;
+            let derived = st.end.take().expect("a flown phase leaves its end state");
             sink.print_point(&PrintPoint { vehicle: name, phase: phase.id, d: &derived })?;
             emit(
                 sink,
@@ -468,20 +471,6 @@ fn next_phase(phase: &Phase, repeats: &mut Vec<RepeatFrame>) -> Option<u32> {
         repeats.pop();
     }
     phase.next
-}
-
-fn sample_at(env: &Env, vehicle: &super::Vehicle, phase: &Phase, st: &FlightState) -> Result<Derived, RunError> {
-    let mission = env.mission;
-    let forces = build_forces(&phase.forces, &mission.body).map_err(|source| RunError::Model {
-        vehicle: vehicle.name.clone(),
-        phase: phase.id,
-        t_s: st.t,
-        source,
-    })?;
-    let mut sys = PointMass3Dof::new(&mission.body, &forces, env.ctx, st.mass, &vehicle.cd, vehicle.area_m2);
-    sys.propellant_start_kg = st.propellant;
-    let s = sys.sample(st.t, st.t, &st.rv);
-    Ok(Derived::new(&s, &mission.body))
 }
 
 /// The most criteria a phase can have: four from the deck plus the implicit burn-out.
@@ -543,6 +532,7 @@ fn fly_phase(
     let fired_text = |idx: Vec<usize>| idx.into_iter().map(|i| texts[i].clone()).collect::<Vec<_>>();
     let finish = |st: &mut FlightState, sys: &mut PointMass3Dof, t_end: f64, y_end: &[f64]| {
         let s = sys.sample(t_end, t0, y_end);
+        st.end = Some(Derived::new(&s, &mission.body));
         st.t = t_end;
         st.rv.copy_from_slice(&y_end[..6]);
         st.mass = s.mass_kg;
@@ -559,6 +549,7 @@ fn fly_phase(
         if let Some(stop) = out {
             let fin = derive(&mut sys, t0, y);
             st.attitude = fin.s.attitude;
+            st.end = Some(fin);
             return Ok(stop);
         }
     }
@@ -566,6 +557,7 @@ fn fly_phase(
     let g_start: Vec<f64> = criteria.iter().map(|c| c.g(c.var.eval(&d0))).collect();
     let at_start: Vec<usize> = (0..n).filter(|&i| criteria[i].fires_at_start(g_start[i])).collect();
     if !at_start.is_empty() {
+        st.end = Some(d0);
         return Ok((fired_text(at_start), None));
     }
     // Direction of integration: backwards only when a clock criterion lies in the past.

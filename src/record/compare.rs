@@ -367,12 +367,7 @@ impl RecordedRun {
 /// cut short is read up to the cut, with the reason in `truncated`.
 pub fn read_run(path: impl AsRef<Path>) -> Result<RecordedRun, RecordError> {
     let path = path.as_ref();
-    let mut run = RecordedRun {
-        path: path.to_path_buf(),
-        states: Vec::new(),
-        events: Vec::new(),
-        truncated: None,
-    };
+    let mut run = RecordedRun { path: path.to_path_buf(), states: Vec::new(), events: Vec::new(), truncated: None };
     for m in read_messages(path)? {
         let m = match m {
             Ok(m) => m,
@@ -639,7 +634,7 @@ fn diff_vehicle(name: &str, a: &RecordedRun, b: &RecordedRun) -> VehicleDiff {
         for e in acc.iter_mut() {
             let d = e.variable.difference(sa, sb);
             e.rms += d * d; // the sum of squares until the end
-            // A NaN difference is the largest and stays.
+                            // A NaN difference is the largest and stays.
             let larger = if d.is_nan() { !e.max_abs.is_nan() } else { d > e.max_abs };
             if larger {
                 e.max_abs = d;
@@ -775,11 +770,7 @@ impl DiffReport {
         }
         for v in &self.vehicles {
             if v.only_a > 0 || v.only_b > 0 {
-                out.push(Violation::UnmatchedStates {
-                    vehicle: v.vehicle.clone(),
-                    only_a: v.only_a,
-                    only_b: v.only_b,
-                });
+                out.push(Violation::UnmatchedStates { vehicle: v.vehicle.clone(), only_a: v.only_a, only_b: v.only_b });
             }
             for d in &v.variables {
                 let Some(t) = tol.of(d.variable) else { continue };
@@ -804,12 +795,7 @@ impl DiffReport {
                 if !p.same_kind() {
                     out.push(Violation::EventMismatch { vehicle: p.vehicle.clone(), index: i });
                 } else if let Some(dt) = p.dt_s().filter(|dt| !(dt.abs() <= t)) {
-                    out.push(Violation::EventTime {
-                        vehicle: p.vehicle.clone(),
-                        index: i,
-                        dt_s: dt,
-                        tol: t,
-                    });
+                    out.push(Violation::EventTime { vehicle: p.vehicle.clone(), index: i, dt_s: dt, tol: t });
                 }
             }
         }

@@ -44,11 +44,7 @@ pub struct Qos {
 impl Default for Qos {
     /// ROS 2's default profile: reliable, volatile, keep last 10.
     fn default() -> Self {
-        Self {
-            reliability: Reliability::Reliable,
-            durability: Durability::Volatile,
-            history: History::KeepLast(10),
-        }
+        Self { reliability: Reliability::Reliable, durability: Durability::Volatile, history: History::KeepLast(10) }
     }
 }
 

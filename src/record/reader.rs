@@ -83,41 +83,25 @@ impl BagInfo {
 
     /// The deck attachment (first attachment of media type `application/toml`).
     pub fn deck(&self) -> Option<&AttachmentInfo> {
-        self.attachments
-            .iter()
-            .find(|a| a.media_type == DECK_MEDIA_TYPE)
+        self.attachments.iter().find(|a| a.media_type == DECK_MEDIA_TYPE)
     }
 
     /// The `mats` metadata record.
     pub fn mats_metadata(&self) -> Option<&BTreeMap<String, String>> {
-        self.metadata
-            .iter()
-            .find(|(name, _)| name == METADATA_NAME)
-            .map(|(_, m)| m)
+        self.metadata.iter().find(|(name, _)| name == METADATA_NAME).map(|(_, m)| m)
     }
 }
 
 /// Opens `path` and checks that it starts with the MCAP magic.
 fn open_mcap(path: &Path) -> Result<File, RecordError> {
-    let open_err = |source| RecordError::Open {
-        path: path.to_path_buf(),
-        source,
-    };
+    let open_err = |source| RecordError::Open { path: path.to_path_buf(), source };
     let mut file = File::open(path).map_err(open_err)?;
     let mut magic = [0u8; 8];
     match file.read_exact(&mut magic) {
         Ok(()) if magic == mcap::MAGIC => {}
-        Ok(()) => {
-            return Err(RecordError::NotMcap {
-                path: path.to_path_buf(),
-                source: McapError::BadMagic,
-            })
-        }
+        Ok(()) => return Err(RecordError::NotMcap { path: path.to_path_buf(), source: McapError::BadMagic }),
         Err(e) if e.kind() == io::ErrorKind::UnexpectedEof => {
-            return Err(RecordError::NotMcap {
-                path: path.to_path_buf(),
-                source: McapError::UnexpectedEof,
-            })
+            return Err(RecordError::NotMcap { path: path.to_path_buf(), source: McapError::UnexpectedEof })
         }
         Err(e) => return Err(open_err(e)),
     }
@@ -159,13 +143,10 @@ impl InfoBuilder {
                 self.library = h.library;
             }
             Record::Schema { header, .. } => {
-                self.schemas
-                    .entry(header.id)
-                    .or_insert((header.name, header.encoding));
+                self.schemas.entry(header.id).or_insert((header.name, header.encoding));
             }
             Record::Channel(c) => {
-                let (type_name, schema_encoding) =
-                    self.schemas.get(&c.schema_id).cloned().unwrap_or_default();
+                let (type_name, schema_encoding) = self.schemas.get(&c.schema_id).cloned().unwrap_or_default();
                 self.channels.entry(c.id).or_insert(TopicInfo {
                     channel_id: c.id,
                     topic: c.topic,
@@ -204,40 +185,31 @@ impl InfoBuilder {
 pub fn read_info(path: impl AsRef<Path>) -> Result<BagInfo, RecordError> {
     let path = path.as_ref();
     let mut file = open_mcap(path)?;
-    let mut reader =
-        LinearReader::new_with_options(LinearReaderOptions::default().with_skip_end_magic(true));
+    let mut reader = LinearReader::new_with_options(LinearReaderOptions::default().with_skip_end_magic(true));
     let mut b = InfoBuilder::default();
     let mut stop: Option<McapError> = None;
     while let Some(event) = reader.next_event() {
         match event {
             Ok(LinearReadEvent::ReadRequest(need)) => {
-                let n = read_retrying(&mut file, reader.insert(need)).map_err(|source| {
-                    RecordError::Open {
-                        path: path.to_path_buf(),
-                        source,
-                    }
-                })?;
+                let n = read_retrying(&mut file, reader.insert(need))
+                    .map_err(|source| RecordError::Open { path: path.to_path_buf(), source })?;
                 reader.notify_read(n);
             }
-            Ok(LinearReadEvent::Record { opcode, data }) => {
-                match mcap::parse_record(opcode, data) {
-                    Ok(record) => b.add(record),
-                    Err(e) => {
-                        stop = Some(e);
-                        break;
-                    }
+            Ok(LinearReadEvent::Record { opcode, data }) => match mcap::parse_record(opcode, data) {
+                Ok(record) => b.add(record),
+                Err(e) => {
+                    stop = Some(e);
+                    break;
                 }
-            }
+            },
             Err(e) => {
                 stop = Some(e);
                 break;
             }
         }
     }
-    let magic_at_end = ends_with_magic(&mut file).map_err(|source| RecordError::Open {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let magic_at_end =
+        ends_with_magic(&mut file).map_err(|source| RecordError::Open { path: path.to_path_buf(), source })?;
     let topics = b
         .channels
         .into_values()
@@ -324,11 +296,7 @@ impl Iterator for MessageIter {
                     data: m.data.into_owned(),
                 }))
             }
-            Err(source) => Some(Err(RecordError::Truncated {
-                path: self.path.clone(),
-                messages: self.count,
-                source,
-            })),
+            Err(source) => Some(Err(RecordError::Truncated { path: self.path.clone(), messages: self.count, source })),
         }
     }
 }
@@ -343,10 +311,5 @@ pub fn read_messages(path: impl AsRef<Path>) -> Result<MessageIter, RecordError>
         BufReader::with_capacity(256 * 1024, file),
         LinearReaderOptions::default().with_skip_end_magic(true),
     );
-    Ok(MessageIter {
-        path: path.to_path_buf(),
-        inner,
-        names: HashMap::new(),
-        count: 0,
-    })
+    Ok(MessageIter { path: path.to_path_buf(), inner, names: HashMap::new(), count: 0 })
 }

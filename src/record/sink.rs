@@ -63,35 +63,20 @@ pub const EARTH_FRAME: &str = "earth";
 pub const LAUNCH_SITE_FRAME: &str = "launch_site";
 
 /// QoS of `/clock`: best effort, volatile, keep last 1 (rclcpp `ClockQoS`).
-pub const CLOCK_QOS: Qos = Qos {
-    reliability: Reliability::BestEffort,
-    durability: Durability::Volatile,
-    history: History::KeepLast(1),
-};
+pub const CLOCK_QOS: Qos =
+    Qos { reliability: Reliability::BestEffort, durability: Durability::Volatile, history: History::KeepLast(1) };
 /// QoS of state, odometry, guidance query and command: ROS 2's default profile.
-pub const TELEMETRY_QOS: Qos = Qos {
-    reliability: Reliability::Reliable,
-    durability: Durability::Volatile,
-    history: History::KeepLast(10),
-};
+pub const TELEMETRY_QOS: Qos =
+    Qos { reliability: Reliability::Reliable, durability: Durability::Volatile, history: History::KeepLast(10) };
 /// QoS of `/tf` (tf2_ros `DynamicBroadcasterQoS`).
-pub const TF_QOS: Qos = Qos {
-    reliability: Reliability::Reliable,
-    durability: Durability::Volatile,
-    history: History::KeepLast(100),
-};
+pub const TF_QOS: Qos =
+    Qos { reliability: Reliability::Reliable, durability: Durability::Volatile, history: History::KeepLast(100) };
 /// QoS of `/tf_static` (tf2_ros `StaticBroadcasterQoS`).
-pub const TF_STATIC_QOS: Qos = Qos {
-    reliability: Reliability::Reliable,
-    durability: Durability::TransientLocal,
-    history: History::KeepLast(1),
-};
+pub const TF_STATIC_QOS: Qos =
+    Qos { reliability: Reliability::Reliable, durability: Durability::TransientLocal, history: History::KeepLast(1) };
 /// QoS of `<ns>/events`: late joiners get the recent events.
-pub const EVENTS_QOS: Qos = Qos {
-    reliability: Reliability::Reliable,
-    durability: Durability::TransientLocal,
-    history: History::KeepLast(100),
-};
+pub const EVENTS_QOS: Qos =
+    Qos { reliability: Reliability::Reliable, durability: Durability::TransientLocal, history: History::KeepLast(100) };
 
 /// Largest time a `builtin_interfaces/Time` stamp holds, s (i32 seconds).
 const MAX_STAMP_S: f64 = i32::MAX as f64;
@@ -137,12 +122,7 @@ pub fn body_state(_d: &Derived) -> BodyState {
 /// Wire quaternion (x, y, z, w) of a rotation.
 pub fn wire_quaternion(q: &UnitQuaternion<f64>) -> Quaternion {
     let c = q.quaternion().coords; // nalgebra stores (i, j, k, w)
-    Quaternion {
-        x: c[0],
-        y: c[1],
-        z: c[2],
-        w: c[3],
-    }
+    Quaternion { x: c[0], y: c[1], z: c[2], w: c[3] }
 }
 
 fn xyz(v: &Vector3<f64>) -> [f64; 3] {
@@ -150,11 +130,7 @@ fn xyz(v: &Vector3<f64>) -> [f64; 3] {
 }
 
 fn wire_vec(v: &[f64; 3]) -> WireVector3 {
-    WireVector3 {
-        x: v[0],
-        y: v[1],
-        z: v[2],
-    }
+    WireVector3 { x: v[0], y: v[1], z: v[2] }
 }
 
 /// Replaces `out` with `s`, keeping its capacity (no allocation once warm).
@@ -168,10 +144,7 @@ fn set_str(out: &mut String, s: &str) {
 /// A ROS 2 name token for `name`: letters, digits and `_` kept, anything else `_`, and `_`
 /// before a leading digit (or for an empty name).
 pub fn topic_token(name: &str) -> String {
-    let mut t: String = name
-        .chars()
-        .map(|c| if c.is_ascii_alphanumeric() || c == '_' { c } else { '_' })
-        .collect();
+    let mut t: String = name.chars().map(|c| if c.is_ascii_alphanumeric() || c == '_' { c } else { '_' }).collect();
     if t.is_empty() || t.starts_with(|c: char| c.is_ascii_digit()) {
         t.insert(0, '_');
     }
@@ -190,11 +163,7 @@ impl StateBuilder {
     /// A builder for `mission`: `header.frame_id` is the integration frame name, `epoch` is
     /// T = 0 + stamp in the mission epoch's time scale.
     pub fn new(mission: &Mission) -> Self {
-        Self {
-            frame_id: mission.frame.name().to_string(),
-            epoch: mission.epoch,
-            msg: VehicleState::default(),
-        }
+        Self { frame_id: mission.frame.name().to_string(), epoch: mission.epoch, msg: VehicleState::default() }
     }
 
     /// The state of print point `p`, stamped with its sim time; see the `VehicleState.msg`
@@ -320,9 +289,7 @@ pub struct SinkOptions {
 
 impl Default for SinkOptions {
     fn default() -> Self {
-        Self {
-            namespace: DEFAULT_NAMESPACE.to_string(),
-        }
+        Self { namespace: DEFAULT_NAMESPACE.to_string() }
     }
 }
 
@@ -416,10 +383,7 @@ impl RecorderSink {
         let tf_static = rec.channel_for::<TFMessage>("/tf_static", TF_STATIC_QOS)?;
         let events = rec.channel_for::<PhaseEvent>(&format!("{ns}/events"), EVENTS_QOS)?;
         let mut sink = Self {
-            out: Out {
-                rec: Some(rec),
-                error: None,
-            },
+            out: Out { rec: Some(rec), error: None },
             namespace: ns,
             tf_root: format!("mats_{}", mission.frame.name()),
             rotation: mission.body.rotation,
@@ -431,9 +395,7 @@ impl RecorderSink {
             vehicles: Vec::with_capacity(mission.vehicles.len()),
             current: 0,
             odom: Odometry::default(),
-            tf_msg: TFMessage {
-                transforms: vec![TransformStamped::default(), TransformStamped::default()],
-            },
+            tf_msg: TFMessage { transforms: vec![TransformStamped::default(), TransformStamped::default()] },
             event: PhaseEvent::default(),
             last_clock_ns: None,
             site_written: false,
@@ -591,7 +553,14 @@ impl RecorderSink {
     /// Records, in real-time mode, that the command answering query `command_sequence` was
     /// applied at the interrupt of query `interrupt_sequence` (sim time `t_s`, `phase`), as an
     /// `INTERRUPT` event on `<ns>/events` whose detail [`applied_from_event`] parses back.
-    pub fn record_applied(&mut self, vehicle: &str, phase: u32, t_s: f64, command_sequence: u64, interrupt_sequence: u64) {
+    pub fn record_applied(
+        &mut self,
+        vehicle: &str,
+        phase: u32,
+        t_s: f64,
+        command_sequence: u64,
+        interrupt_sequence: u64,
+    ) {
         let Some(ns) = self.time_ns(t_s) else {
             return;
         };
@@ -614,9 +583,7 @@ impl RecorderSink {
         match u64::try_from(t.to_nanos()) {
             Ok(ns) => Some(ns),
             Err(_) => {
-                self.out.fail(RecordError::SimTime {
-                    t_s: t.to_nanos() as f64 * 1e-9,
-                });
+                self.out.fail(RecordError::SimTime { t_s: t.to_nanos() as f64 * 1e-9 });
                 None
             }
         }
@@ -663,9 +630,7 @@ impl Sink for RecorderSink {
         fill_odometry(&mut self.odom, state, &self.tf_root, &v.base_link);
         self.out.put(v.odom, ns, &self.odom);
         let earth = wire_quaternion(&earth_orientation(&self.rotation, p.d.s.t_s));
-        let [base, body] = &mut self.tf_msg.transforms[..] else {
-            unreachable!("tf_msg holds two transforms")
-        };
+        let [base, body] = &mut self.tf_msg.transforms[..] else { unreachable!("tf_msg holds two transforms") };
         fill_transform(base, t_stamp, &self.tf_root, &v.base_link, &state.position_m, state.attitude);
         fill_transform(body, t_stamp, &self.tf_root, EARTH_FRAME, &[0.0; 3], earth);
         self.out.put(self.tf, ns, &self.tf_msg);
@@ -675,9 +640,7 @@ impl Sink for RecorderSink {
             let enu = enu_orientation(p.d.geo.lat_rad, p.d.geo.lon_rad);
             let mut site = TransformStamped::default();
             fill_transform(&mut site, t_stamp, EARTH_FRAME, LAUNCH_SITE_FRAME, &xyz(&r_bf), wire_quaternion(&enu));
-            let msg = TFMessage {
-                transforms: vec![site],
-            };
+            let msg = TFMessage { transforms: vec![site] };
             self.out.put(self.tf_static, ns, &msg);
         }
         Ok(())
@@ -714,10 +677,7 @@ impl Sink for RecorderSink {
         if waits {
             self.tick_clock(ns);
             let msg = PhaseEvent {
-                header: Header {
-                    stamp: stamp(ns),
-                    frame_id: self.builder.frame_id.clone(),
-                },
+                header: Header { stamp: stamp(ns), frame_id: self.builder.frame_id.clone() },
                 vehicle: e.vehicle.clone(),
                 phase: e.phase,
                 next_phase: e.phase,
@@ -760,8 +720,5 @@ pub fn applied_from_event(e: &PhaseEvent) -> Option<Applied> {
     }
     let rest = e.detail.strip_prefix(APPLIED_PREFIX)?;
     let (c, i) = rest.split_once(APPLIED_MIDDLE)?;
-    Some(Applied {
-        command_sequence: c.parse().ok()?,
-        interrupt_sequence: i.parse().ok()?,
-    })
+    Some(Applied { command_sequence: c.parse().ok()?, interrupt_sequence: i.parse().ok()? })
 }

@@ -1,8 +1,6 @@
 //! The recorder: a writer thread that owns the MCAP writer, fed by a bounded channel.
 
-use super::{
-    Compression, Qos, RecordError, DECK_MEDIA_TYPE, METADATA_NAME, OVERRIDES_ATTACHMENT, TIME_BASE,
-};
+use super::{Compression, Qos, RecordError, DECK_MEDIA_TYPE, METADATA_NAME, OVERRIDES_ATTACHMENT, TIME_BASE};
 use crate::interface::{encode_cdr_into, MessageSchema, RosMessage};
 use mcap::records::{MessageHeader, Metadata};
 use mcap::{Attachment, McapError};
@@ -13,7 +11,7 @@ use std::fs::File;
 use std::io::{self, BufWriter, Cursor, Seek, Write};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::mpsc::{self, Receiver, RecvTimeoutError, SyncSender};
+use std::sync::mpsc::{self, Receiver, RecvTimeoutError, SyncSender, TryRecvError};
 use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
@@ -22,17 +20,15 @@ use std::time::{Duration, Instant};
 /// times), used to size chunks.
 const MESSAGE_RECORD_OVERHEAD: u64 = 1 + 8 + 2 + 4 + 8 + 8;
 
+/// How often the writer thread looks at its queue while messages flow.
+const POLL_INTERVAL: Duration = Duration::from_millis(1);
+
+/// How long after the last command the writer thread keeps polling before it blocks.
+const BUSY_WINDOW: Duration = Duration::from_millis(50);
+
 /// Metadata keys mats writes itself; `extra_metadata` may not use them.
-const RESERVED_KEYS: [&str; 8] = [
-    "mats_version",
-    "deck_name",
-    "deck_sha256",
-    "command_line",
-    "overrides",
-    "time_base",
-    "epoch",
-    "time_scale",
-];
+const RESERVED_KEYS: [&str; 8] =
+    ["mats_version", "deck_name", "deck_sha256", "command_line", "overrides", "time_base", "epoch", "time_scale"];
 
 /// What a recording says about the run that made it.
 #[derive(Debug, Clone)]
@@ -204,16 +200,8 @@ impl Recorder {
         options: &RecorderOptions,
     ) -> Result<Self, RecordError> {
         let path = path.as_ref().to_path_buf();
-        let file = File::create(&path).map_err(|source| RecordError::Create {
-            path: path.clone(),
-            source,
-        })?;
-        Self::with_sink(
-            BufWriter::with_capacity(64 * 1024, file),
-            path,
-            info,
-            options,
-        )
+        let file = File::create(&path).map_err(|source| RecordError::Create { path: path.clone(), source })?;
+        Self::with_sink(BufWriter::with_capacity(64 * 1024, file), path, info, options)
     }
 
     /// Records into any seekable sink; `label` names it in errors and statistics.
@@ -224,10 +212,7 @@ impl Recorder {
         options: &RecorderOptions,
     ) -> Result<Self, RecordError> {
         let metadata = mats_metadata(info)?;
-        let write_err = |e: McapError| RecordError::Write {
-            path: label.clone(),
-            source: Arc::new(e),
-        };
+        let write_err = |e: McapError| RecordError::Write { path: label.clone(), source: Arc::new(e) };
         let compression = match options.compression {
             Compression::None => None,
             Compression::Lz4 => Some(mcap::Compression::Lz4),
@@ -235,11 +220,7 @@ impl Recorder {
         };
         let mut writer = mcap::WriteOptions::new()
             .profile("ros2")
-            .library(format!(
-                "mats {}; {}",
-                info.mats_version,
-                mcap::LIBRARY_IDENTIFIER
-            ))
+            .library(format!("mats {}; {}", info.mats_version, mcap::LIBRARY_IDENTIFIER))
             .compression(compression)
             .compression_threads(0)
             // Chunks are closed by the writer thread (size or age), so each completed chunk
@@ -268,12 +249,7 @@ impl Recorder {
                 })
                 .map_err(write_err)?;
         }
-        writer
-            .write_metadata(&Metadata {
-                name: METADATA_NAME.to_string(),
-                metadata,
-            })
-            .map_err(write_err)?;
+        writer.write_metadata(&Metadata { name: METADATA_NAME.to_string(), metadata }).map_err(write_err)?;
         writer.flush().map_err(write_err)?;
 
         let capacity = options.queue_capacity.max(1);
@@ -293,18 +269,8 @@ impl Recorder {
         let worker = std::thread::Builder::new()
             .name("mats-record".to_string())
             .spawn(move || worker_state.run())
-            .map_err(|source| RecordError::Create {
-                path: label.clone(),
-                source,
-            })?;
-        Ok(Self {
-            path: label,
-            tx: Some(tx),
-            spare,
-            worker: Some(worker),
-            failure,
-            channels: Vec::new(),
-        })
+            .map_err(|source| RecordError::Create { path: label.clone(), source })?;
+        Ok(Self { path: label, tx: Some(tx), spare, worker: Some(worker), failure, channels: Vec::new() })
     }
 
     /// The file (or sink label) being written.
@@ -314,12 +280,7 @@ impl Recorder {
 
     /// Adds a topic of type `schema` offered with `qos`. Adding the same topic again with the
     /// same type and QoS returns the same id; with another, it is an error.
-    pub fn channel(
-        &mut self,
-        topic: &str,
-        schema: &'static MessageSchema,
-        qos: Qos,
-    ) -> Result<ChannelId, RecordError> {
+    pub fn channel(&mut self, topic: &str, schema: &'static MessageSchema, qos: Qos) -> Result<ChannelId, RecordError> {
         validate_topic(topic)?;
         if let Some(i) = self.channels.iter().position(|c| c.topic == topic) {
             let c = &self.channels[i];
@@ -332,13 +293,9 @@ impl Recorder {
                 requested: format!("{} {qos:?}", schema.name),
             });
         }
-        let id =
-            u16::try_from(self.channels.len() + 1).map_err(|_| RecordError::TooManyChannels)?;
+        let id = u16::try_from(self.channels.len() + 1).map_err(|_| RecordError::TooManyChannels)?;
         let mut metadata = BTreeMap::new();
-        metadata.insert(
-            "offered_qos_profiles".to_string(),
-            qos.offered_qos_profiles_yaml(),
-        );
+        metadata.insert("offered_qos_profiles".to_string(), qos.offered_qos_profiles_yaml());
         metadata.insert("topic_type_hash".to_string(), String::new());
         self.send(Command::Channel {
             id,
@@ -347,21 +304,12 @@ impl Recorder {
             schema_data: schema.ros2msg_data(),
             metadata,
         })?;
-        self.channels.push(ChannelEntry {
-            topic: topic.to_string(),
-            schema,
-            qos,
-            next_sequence: 0,
-        });
+        self.channels.push(ChannelEntry { topic: topic.to_string(), schema, qos, next_sequence: 0 });
         Ok(ChannelId(id))
     }
 
     /// [`channel`](Self::channel) for the type `T`.
-    pub fn channel_for<T: RosMessage>(
-        &mut self,
-        topic: &str,
-        qos: Qos,
-    ) -> Result<ChannelId, RecordError> {
+    pub fn channel_for<T: RosMessage>(&mut self, topic: &str, qos: Qos) -> Result<ChannelId, RecordError> {
         self.channel(topic, T::SCHEMA, qos)
     }
 
@@ -386,10 +334,7 @@ impl Recorder {
             });
         }
         let mut data = self.spare.try_recv().unwrap_or_default();
-        encode_cdr_into(msg, &mut data).map_err(|source| RecordError::Encode {
-            topic: entry.topic.clone(),
-            source,
-        })?;
+        encode_cdr_into(msg, &mut data).map_err(|source| RecordError::Encode { topic: entry.topic.clone(), source })?;
         let sequence = entry.next_sequence;
         entry.next_sequence = sequence.wrapping_add(1);
         self.send(Command::Message {
@@ -448,22 +393,14 @@ impl Recorder {
         };
         match worker.join() {
             Ok(Ok(stats)) => Ok(stats),
-            Ok(Err(source)) => Err(RecordError::Write {
-                path: self.path.clone(),
-                source,
-            }),
-            Err(_) => Err(RecordError::WorkerPanicked {
-                path: self.path.clone(),
-            }),
+            Ok(Err(source)) => Err(RecordError::Write { path: self.path.clone(), source }),
+            Err(_) => Err(RecordError::WorkerPanicked { path: self.path.clone() }),
         }
     }
 
     fn check_failure(&self) -> Result<(), RecordError> {
         match self.failure.get() {
-            Some(source) => Err(RecordError::Write {
-                path: self.path.clone(),
-                source,
-            }),
+            Some(source) => Err(RecordError::Write { path: self.path.clone(), source }),
             None => Ok(()),
         }
     }
@@ -471,13 +408,8 @@ impl Recorder {
     /// The error to report once the writer thread is gone.
     fn stopped_error(&self) -> RecordError {
         match self.failure.get() {
-            Some(source) => RecordError::Write {
-                path: self.path.clone(),
-                source,
-            },
-            None => RecordError::WorkerPanicked {
-                path: self.path.clone(),
-            },
+            Some(source) => RecordError::Write { path: self.path.clone(), source },
+            None => RecordError::WorkerPanicked { path: self.path.clone() },
         }
     }
 
@@ -510,12 +442,7 @@ fn channel_entry(
     channel: ChannelId,
     count: usize,
 ) -> Result<&mut ChannelEntry, RecordError> {
-    channels
-        .get_mut(usize::from(channel.0).wrapping_sub(1))
-        .ok_or(RecordError::UnknownChannel {
-            id: channel.0,
-            count,
-        })
+    channels.get_mut(usize::from(channel.0).wrapping_sub(1)).ok_or(RecordError::UnknownChannel { id: channel.0, count })
 }
 
 /// The writer thread's state.
@@ -545,57 +472,49 @@ impl<W: RecordSink> Worker<W> {
     }
 
     /// Writes commands until every sender is gone.
+    ///
+    /// While messages flow, the queue is polled every [`POLL_INTERVAL`] instead of waited on,
+    /// so a sender never has to wake this thread: a wake-up per message (a futex call and a
+    /// context switch) cost several times the write itself. After [`BUSY_WINDOW`] without a
+    /// command the thread blocks (until a pending chunk is due) and the next sender wakes it.
     fn write_loop(&mut self) -> Result<(), McapError> {
         let mut pending_bytes: u64 = 0;
         let mut pending_since: Option<Instant> = None;
+        let mut last_command: Option<Instant> = None;
         loop {
-            let cmd = match pending_since {
-                None => match self.rx.recv() {
-                    Ok(cmd) => cmd,
-                    Err(_) => return Ok(()),
-                },
-                Some(t0) => {
-                    let wait = self.flush_interval.saturating_sub(t0.elapsed());
-                    match self.rx.recv_timeout(wait) {
-                        Ok(cmd) => cmd,
-                        Err(RecvTimeoutError::Timeout) => {
-                            self.writer.flush()?;
-                            pending_bytes = 0;
-                            pending_since = None;
-                            continue;
-                        }
-                        Err(RecvTimeoutError::Disconnected) => return Ok(()),
-                    }
+            if pending_since.is_some_and(|t0| t0.elapsed() >= self.flush_interval) {
+                self.writer.flush()?;
+                pending_bytes = 0;
+                pending_since = None;
+            }
+            let cmd = match self.rx.try_recv() {
+                Ok(cmd) => cmd,
+                Err(TryRecvError::Disconnected) => return Ok(()),
+                Err(TryRecvError::Empty) if last_command.is_some_and(|t| t.elapsed() < BUSY_WINDOW) => {
+                    std::thread::sleep(POLL_INTERVAL);
+                    continue;
                 }
+                Err(TryRecvError::Empty) => match pending_since {
+                    None => match self.rx.recv() {
+                        Ok(cmd) => cmd,
+                        Err(_) => return Ok(()),
+                    },
+                    Some(t0) => match self.rx.recv_timeout(self.flush_interval.saturating_sub(t0.elapsed())) {
+                        Ok(cmd) => cmd,
+                        Err(RecvTimeoutError::Timeout) => continue,
+                        Err(RecvTimeoutError::Disconnected) => return Ok(()),
+                    },
+                },
             };
+            last_command = Some(Instant::now());
             match cmd {
-                Command::Channel {
-                    id,
-                    topic,
-                    schema_name,
-                    schema_data,
-                    metadata,
-                } => {
-                    let schema_id =
-                        self.writer
-                            .add_schema(schema_name, "ros2msg", schema_data.as_bytes())?;
-                    self.writer
-                        .add_channel_with_id(id, schema_id, &topic, "cdr", &metadata)?;
+                Command::Channel { id, topic, schema_name, schema_data, metadata } => {
+                    let schema_id = self.writer.add_schema(schema_name, "ros2msg", schema_data.as_bytes())?;
+                    self.writer.add_channel_with_id(id, schema_id, &topic, "cdr", &metadata)?;
                     self.topics.insert(id, topic);
                 }
-                Command::Message {
-                    channel,
-                    sequence,
-                    log_time,
-                    publish_time,
-                    data,
-                } => {
-                    let header = MessageHeader {
-                        channel_id: channel,
-                        sequence,
-                        log_time,
-                        publish_time,
-                    };
+                Command::Message { channel, sequence, log_time, publish_time, data } => {
+                    let header = MessageHeader { channel_id: channel, sequence, log_time, publish_time };
                     self.writer.write_to_known_channel(&header, &data)?;
                     pending_bytes += data.len() as u64 + MESSAGE_RECORD_OVERHEAD;
                     let t0 = *pending_since.get_or_insert_with(Instant::now);
@@ -653,18 +572,12 @@ fn mats_metadata(info: &RecordingInfo) -> Result<BTreeMap<String, String>, Recor
     let mut m = BTreeMap::new();
     m.insert("mats_version".to_string(), info.mats_version.clone());
     m.insert("deck_name".to_string(), info.deck_name.clone());
-    m.insert(
-        "deck_sha256".to_string(),
-        sha256_hex(info.deck_text.as_bytes()),
-    );
+    m.insert("deck_sha256".to_string(), sha256_hex(info.deck_text.as_bytes()));
     m.insert("command_line".to_string(), shell_join(&info.command_line));
     m.insert("overrides".to_string(), info.overrides.join("\n"));
     m.insert("time_base".to_string(), TIME_BASE.to_string());
     m.insert("epoch".to_string(), info.epoch.to_string());
-    m.insert(
-        "time_scale".to_string(),
-        format!("{:?}", info.epoch.time_scale),
-    );
+    m.insert("time_scale".to_string(), format!("{:?}", info.epoch.time_scale));
     for (k, v) in &info.extra_metadata {
         if RESERVED_KEYS.contains(&k.as_str()) {
             return Err(RecordError::ReservedMetadataKey { key: k.clone() });
@@ -676,23 +589,22 @@ fn mats_metadata(info: &RecordingInfo) -> Result<BTreeMap<String, String>, Recor
 
 /// Lower-case hex SHA-256 of `bytes` (FIPS 180-4).
 pub(crate) fn sha256_hex(bytes: &[u8]) -> String {
-    Sha256::digest(bytes)
-        .iter()
-        .map(|b| format!("{b:02x}"))
-        .collect()
+    Sha256::digest(bytes).iter().map(|b| format!("{b:02x}")).collect()
 }
 
 /// Joins argv for a POSIX shell: words of safe characters as they are, others single-quoted.
 fn shell_join(args: &[String]) -> String {
     let safe = |c: char| c.is_ascii_alphanumeric() || "-_./=:,+@%".contains(c);
     args.iter()
-        .map(|a| {
-            if !a.is_empty() && a.chars().all(safe) {
-                a.clone()
-            } else {
-                format!("'{}'", a.replace('\'', "'\\''"))
-            }
-        })
+        .map(
+            |a| {
+                if !a.is_empty() && a.chars().all(safe) {
+                    a.clone()
+                } else {
+                    format!("'{}'", a.replace('\'', "'\\''"))
+                }
+            },
+        )
         .collect::<Vec<_>>()
         .join(" ")
 }
@@ -700,10 +612,7 @@ fn shell_join(args: &[String]) -> String {
 /// Checks an absolute ROS 2 topic name: `/` then `/`-separated tokens of letters, digits and
 /// `_`, no token starting with a digit, no empty token.
 fn validate_topic(topic: &str) -> Result<(), RecordError> {
-    let err = |reason| RecordError::InvalidTopic {
-        topic: topic.to_string(),
-        reason,
-    };
+    let err = |reason| RecordError::InvalidTopic { topic: topic.to_string(), reason };
     let Some(rest) = topic.strip_prefix('/') else {
         return Err(err("it must start with /"));
     };

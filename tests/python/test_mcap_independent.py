@@ -10,13 +10,21 @@ the `mats` metadata record are present and consistent.
 
 Tested with: mcap 1.6.0, mcap-ros2-support 0.6.0, rosbags 0.11.9, numpy 2.4.6, pytest 9.2.0.
 
-Without MATS_MCAP, the test writes its own input first: a recording with a few messages of
-every type, made by the Rust test `record::tests::sample::sample_recording_of_every_type`
-through cargo in the repository (or in MATS_CARGO_DIR; skipped when cargo is not on PATH).
+Without MATS_MCAP, the inputs are
+  * a recording with a few messages of every type, made by the Rust test
+    `record::tests::sample::sample_recording_of_every_type` through cargo in the repository
+    (or in MATS_CARGO_DIR; skipped when cargo is not on PATH),
+  * every sample recording committed in bags/,
+  * a fresh recording of launch_configs/reentry_jettison.toml made by the binary named in
+    MATS_BIN (skipped when MATS_BIN is not set).
+Recordings of runs (those with /tf_static) are also checked for the run contract: topics,
+/clock, one odometry and /tf per state agreeing with it, and the recorded latitude, longitude,
+altitude and NED velocity against an independent geodetic conversion (below).
 By hand:
 
     MATS_SAMPLE_MCAP=/tmp/sample.mcap cargo test --lib record::tests::sample::sample_recording_of_every_type
     MATS_MCAP=/tmp/sample.mcap pytest tests/python/test_mcap_independent.py
+    MATS_BIN=target/debug/mats pytest tests/python/test_mcap_independent.py
 """
 
 from __future__ import annotations
@@ -29,6 +37,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -47,12 +56,17 @@ PRIMITIVES = {
 
 
 GENERATED = "generated-sample"
+FRESH = "fresh-run"
 SAMPLE_TEST = "record::tests::sample::sample_recording_of_every_type"
+FRESH_DECK = REPO / "launch_configs" / "reentry_jettison.toml"
 
 
 def _paths() -> list[str]:
     raw = os.environ.get("MATS_MCAP", "")
-    return [p for p in raw.split(os.pathsep) if p] or [GENERATED]
+    given = [p for p in raw.split(os.pathsep) if p]
+    if given:
+        return given
+    return [GENERATED, *[str(p) for p in sorted((REPO / "bags").glob("*.mcap"))], FRESH]
 
 
 PATHS = _paths()
@@ -74,11 +88,28 @@ def _generated_sample(tmp_dir: Path) -> Path:
     return path
 
 
+def _fresh_run(tmp_dir: Path) -> Path:
+    """Records FRESH_DECK with the mats binary in MATS_BIN and returns the recording's path."""
+    binary = os.environ.get("MATS_BIN", "")
+    if not binary or not Path(binary).is_file():
+        pytest.skip("MATS_BIN is not set to a mats binary to make a fresh recording")
+    done = subprocess.run(
+        [binary, "run", str(FRESH_DECK), "--out", str(tmp_dir), "--quiet"],
+        capture_output=True, text=True, timeout=600,
+    )
+    assert done.returncode == 0, f"mats run failed:\n{done.stderr}"
+    path = tmp_dir / "run.mcap"
+    assert path.is_file(), f"mats run wrote no {path}"
+    return path
+
+
 @pytest.fixture(scope="module", params=PATHS, ids=[Path(p).name for p in PATHS])
 def bag(request, tmp_path_factory):
     """Everything both readers see in one recording."""
     if request.param == GENERATED:
         path = _generated_sample(tmp_path_factory.mktemp("mcap"))
+    elif request.param == FRESH:
+        path = _fresh_run(tmp_path_factory.mktemp("run"))
     else:
         path = Path(request.param)
     assert path.is_file(), f"{path} does not exist"
@@ -252,3 +283,158 @@ def test_qos_metadata_parses(bag):
     for channel in summary.channels.values():
         parsed = parse_qos(channel.metadata["offered_qos_profiles"])
         assert parsed and isinstance(parsed[0].depth, int), channel.topic
+
+
+# ---- recordings of runs: the topic contract and an independent geodetic check ----------------
+
+# WGS-84 (NIMA TR8350.2, Table 3.1): every deck recorded here flies about the WGS-84 Earth (its
+# header print says so); the rotation rate is not assumed but measured from /tf.
+WGS84_A_M = 6378137.0
+WGS84_F = 1.0 / 298.257223563
+
+
+def _run_only(bag):
+    topics = {c.topic for c in bag["summary"].channels.values()}
+    if "/tf_static" not in topics:
+        pytest.skip("not the recording of a run")
+    return topics
+
+
+def _by_topic(bag, topic):
+    return [(m.log_time, d) for _s, c, m, d in bag["mcap"] if c.topic == topic]
+
+
+def _qmat(q) -> np.ndarray:
+    """Rotation matrix of a unit quaternion (x, y, z, w): v_parent = M v_child."""
+    x, y, z, w = q.x, q.y, q.z, q.w
+    return np.array([
+        [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+        [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+        [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+    ])
+
+
+def _geodetic(r_ecef: np.ndarray) -> tuple[float, float, float]:
+    """Geodetic latitude, longitude (rad) and height (m) on WGS-84 by fixed-point iteration on
+    the latitude (Bowring's starting value; converges to 1e-15 rad in a few steps above the
+    surface), written independently of mats' conversion."""
+    a, f = WGS84_A_M, WGS84_F
+    e2 = f * (2 - f)
+    x, y, z = r_ecef
+    p = math.hypot(x, y)
+    lon = math.atan2(y, x)
+    lat = math.atan2(z, p * (1 - e2))
+    for _ in range(50):
+        n = a / math.sqrt(1 - e2 * math.sin(lat) ** 2)
+        h = p / math.cos(lat) - n
+        new = math.atan2(z, p * (1 - e2 * n / (n + h)))
+        if abs(new - lat) < 1e-16:
+            lat = new
+            break
+        lat = new
+    n = a / math.sqrt(1 - e2 * math.sin(lat) ** 2)
+    h = p / math.cos(lat) - n
+    return lat, lon, h
+
+
+def _ned(lat: float, lon: float) -> np.ndarray:
+    """Rows: north, east, down unit vectors in Earth-fixed axes."""
+    sp, cp, sl, cl = math.sin(lat), math.cos(lat), math.sin(lon), math.cos(lon)
+    return np.array([[-sp * cl, -sp * sl, cp], [-sl, cl, 0.0], [-cp * cl, -cp * sl, -sp]])
+
+
+def test_run_topics_clock_and_one_of_each_per_state(bag):
+    topics = _run_only(bag)
+    meta = bag["metadata"]["mats"]
+    ns = meta.get("namespace", "/mats")
+    assert {"/clock", "/tf", f"{ns}/events"} <= topics
+    vehicles = sorted({t.split("/")[-2] for t in topics if t.endswith("/state")})
+    assert vehicles, "a vehicle state topic"
+    clock = [t for t, _ in _by_topic(bag, "/clock")]
+    assert clock == sorted(set(clock)), "/clock strictly increasing"
+    assert clock[0] == 0, "/clock starts at T = 0"
+    n_tf = len(_by_topic(bag, "/tf"))
+    n_states = 0
+    for v in vehicles:
+        states = _by_topic(bag, f"{ns}/{v}/state")
+        odoms = _by_topic(bag, f"{ns}/{v}/odom")
+        assert len(states) == len(odoms) > 0, v
+        stamps = [t for t, _ in states]
+        assert stamps == sorted(stamps), f"{v}: states in time order"
+        assert set(stamps) <= set(clock), f"{v}: every state time is on /clock"
+        n_states += len(states)
+    assert n_tf == n_states
+    events = _by_topic(bag, f"{ns}/events")
+    kinds = [e.kind for _, e in events]
+    assert kinds[0] == 10 and 8 in kinds, "RUN_START first, RUN_END present"
+    assert len(_by_topic(bag, "/tf_static")) == 1
+
+
+def test_run_odom_and_tf_agree_with_state(bag):
+    topics = _run_only(bag)
+    ns = bag["metadata"]["mats"].get("namespace", "/mats")
+    frame = bag["metadata"]["mats"]["frame"]
+    tfs = [d for _, d in _by_topic(bag, "/tf")]
+    states_all = []
+    for t in sorted(t for t in topics if t.endswith("/state")):
+        v = t.split("/")[-2]
+        for (_, s), (_, o) in zip(_by_topic(bag, t), _by_topic(bag, f"{ns}/{v}/odom")):
+            assert o.header.frame_id == f"mats_{frame}" and o.child_frame_id == f"{v}/base_link"
+            assert (o.pose.pose.position.x, o.pose.pose.position.y, o.pose.pose.position.z) == tuple(s.position_m)
+            r = _qmat(s.attitude)
+            v_body = r.T @ np.array(s.velocity_m_s)
+            twist = np.array([o.twist.twist.linear.x, o.twist.twist.linear.y, o.twist.twist.linear.z])
+            assert np.allclose(twist, v_body, rtol=0, atol=1e-9), (v, s.header.stamp)
+            states_all.append(s)
+    for s, tf in zip(states_all, tfs):
+        base = tf.transforms[0]
+        assert base.child_frame_id.endswith("/base_link")
+        tr = base.transform.translation
+        assert (tr.x, tr.y, tr.z) == tuple(s.position_m)
+        assert _stamp_ns(base.header.stamp) == _stamp_ns(s.header.stamp)
+
+
+def test_val_run_geodetic_and_ned_velocity_independent(bag):
+    """lat/lon/alt and v_NED of every state from its inertial position and velocity, through
+    the Earth's orientation on /tf and an independent WGS-84 conversion. Tolerances: 1e-11 deg
+    (1 µm), 1 µm in height, 1e-8 m/s; measured on the samples: 3e-14 deg, 4e-9 m, 7e-11 m/s.
+    The rotation rate is measured from /tf (7.292115e-5 rad/s to 1e-17)."""
+    _run_only(bag)
+    tfs = [d for _, d in _by_topic(bag, "/tf")]
+    earth = [(_stamp_ns(tf.transforms[1].header.stamp) * 1e-9, _qmat(tf.transforms[1].transform.rotation)) for tf in tfs]
+    assert all(tf.transforms[1].child_frame_id == "earth" for tf in tfs)
+    # Rotation rate from the first and last orientation of the Earth (about +z).
+    (t0, m0), (t1, m1) = earth[0], max(earth, key=lambda e: e[0])
+    rel = m0.T @ m1
+    turned = math.atan2(rel[1, 0], rel[0, 0])
+    span = t1 - t0
+    # The angle wraps once per sidereal day; count the turns from a coarse rate (any Earth
+    # rate within 1 % resolves the turns for spans up to ~50 days).
+    coarse = 7.29e-5
+    turns = round((coarse * span - turned) / (2 * math.pi))
+    omega = (turned + 2 * math.pi * turns) / span
+    assert abs(omega - 7.292115e-5) < 1e-12, f"rotation rate from /tf {omega}"
+    states = [s for _s, c, _m, s in bag["mcap"] if c.topic.endswith("/state")]
+    worst = {"lat": 0.0, "lon": 0.0, "alt": 0.0, "vned": 0.0}
+    for s, (_t, m) in zip(states, earth):
+        r_i = np.array(s.position_m)
+        v_i = np.array(s.velocity_m_s)
+        r_e = m.T @ r_i  # p_inertial = M p_earth
+        v_rel_i = v_i - np.cross([0.0, 0.0, omega], r_i)
+        v_e = m.T @ v_rel_i
+        lat, lon, h = _geodetic(r_e)
+        dlon = (math.degrees(lon) - s.longitude_deg + 180.0) % 360.0 - 180.0
+        worst["lat"] = max(worst["lat"], abs(math.degrees(lat) - s.latitude_deg))
+        worst["lon"] = max(worst["lon"], abs(dlon))
+        worst["alt"] = max(worst["alt"], abs(h - s.altitude_m))
+        v_ned = _ned(lat, lon) @ v_e
+        worst["vned"] = max(worst["vned"], float(np.max(np.abs(v_ned - np.array(s.velocity_ned_m_s)))))
+    print(f"{bag['path'].name}: worst {worst}, omega {omega!r}")
+    assert worst["lat"] < 1e-11 and worst["lon"] < 1e-11, worst
+    assert worst["alt"] < 1e-6, worst
+    assert worst["vned"] < 1e-8, worst
+    site = _by_topic(bag, "/tf_static")[0][1].transforms[0]
+    lat, lon, _h = _geodetic(np.array([site.transform.translation.x, site.transform.translation.y, site.transform.translation.z]))
+    up = _qmat(site.transform.rotation)[:, 2]
+    normal = np.array([math.cos(lat) * math.cos(lon), math.cos(lat) * math.sin(lon), math.sin(lat)])
+    assert np.allclose(up, normal, atol=1e-12), (up, normal)

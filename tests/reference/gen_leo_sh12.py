@@ -43,7 +43,7 @@ and ~1e-8 m/s in velocity: it supports the 1 mm test by two orders of magnitude.
 
 Packages: numpy==2.4.6, scipy==1.17.1, mpmath==1.4.1, pyshtools==4.14.1 (check only; skipped
 with a warning if not importable). Python 3.11.
-Run (from the repository root, ~10 min on one core):
+Run (from the repository root, ~5 min on one core):
     python3 tests/reference/gen_leo_sh12.py
 Writes tests/reference/data/leo_sh12_reference.tsv.
 """
@@ -255,11 +255,9 @@ def run_dop853(rtol):
 
 def gl_tableau(s):
     mp.mp.dps = 40
-    nodes = [(1 + mp.legendre_root(s, i)) / 2 for i in range(s)] if hasattr(mp, "legendre_root") else None
-    if nodes is None:
-        # roots of the shifted Legendre polynomial P_s(2c - 1), by polishing numpy's estimates
-        est = (1 + np.polynomial.legendre.leggauss(s)[0]) / 2
-        nodes = [mp.findroot(lambda c: mp.legendre(s, 2 * c - 1), mp.mpf(float(c0))) for c0 in est]
+    # nodes: roots of the shifted Legendre polynomial P_s(2c - 1), numpy's estimates polished
+    est = (1 + np.polynomial.legendre.leggauss(s)[0]) / 2
+    nodes = [mp.findroot(lambda c: mp.legendre(s, 2 * c - 1), mp.mpf(float(c0))) for c0 in est]
     # a_ij = integral_0^c_i l_j, b_j = integral_0^1 l_j (Lagrange basis on the nodes)
     a = [[mp.mpf(0)] * s for _ in range(s)]
     b = [mp.mpf(0)] * s

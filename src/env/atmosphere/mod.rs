@@ -200,7 +200,7 @@ pub fn model_by_name(name: &str) -> Result<Box<dyn Atmosphere>, AtmosphereError>
     match key.as_str() {
         "exponential" => Ok(Box::new(Exponential::earth())),
         "us1962" => Ok(Box::new(UsStandard1962::new())),
-        "us1976" => Ok(Box::new(UsStandard1976::new())),
+        "us1976" => Ok(Box::new(Shared1976(shared_us1976()))),
         "ardc1959" => Ok(Box::new(Ardc1959::new())),
         _ => {
             // closest by edit distance, else a name the input abbreviates ("expo")
@@ -214,6 +214,28 @@ pub fn model_by_name(name: &str) -> Result<Box<dyn Atmosphere>, AtmosphereError>
             let suggestion = best.or_else(prefix);
             Err(AtmosphereError::UnknownModel { name: name.to_string(), suggestion })
         }
+    }
+}
+
+/// The one US 1976 model of the process: its upper-atmosphere tables take milliseconds to
+/// integrate, so every phase and run shares them (they are immutable).
+pub fn shared_us1976() -> &'static UsStandard1976 {
+    static MODEL: std::sync::OnceLock<UsStandard1976> = std::sync::OnceLock::new();
+    MODEL.get_or_init(UsStandard1976::new)
+}
+
+/// A handle on [`shared_us1976`] usable where a `Box<dyn Atmosphere>` is wanted.
+struct Shared1976(&'static UsStandard1976);
+
+impl Atmosphere for Shared1976 {
+    fn state(&self, alt_m: f64) -> Result<AtmosphereState, AtmosphereError> {
+        self.0.state(alt_m)
+    }
+    fn name(&self) -> &'static str {
+        self.0.name()
+    }
+    fn valid_range_m(&self) -> (f64, f64) {
+        self.0.valid_range_m()
     }
 }
 

@@ -5,11 +5,7 @@ use crate::record::compare::{diff, first_divergence, RecordedRun, Tolerances, Va
 use std::path::PathBuf;
 
 fn st(vehicle: &str, i: u64) -> VehicleState {
-    VehicleState {
-        vehicle: vehicle.to_string(),
-        attitude: Quaternion { x: 0.0, y: 0.0, z: 0.0, w: 1.0 },
-        ..state(i)
-    }
+    VehicleState { vehicle: vehicle.to_string(), attitude: Quaternion { x: 0.0, y: 0.0, z: 0.0, w: 1.0 }, ..state(i) }
 }
 
 fn run_of(states: Vec<VehicleState>, events: Vec<PhaseEvent>) -> RecordedRun {
@@ -51,7 +47,8 @@ fn first_divergence_names_field_time_and_values() {
 #[test]
 fn first_divergence_in_length_and_missing_vehicle() {
     let a = two_vehicles();
-    let b: Vec<VehicleState> = a.iter().filter(|s| !(s.vehicle == "stage1" && s.header.stamp.to_nanos() >= 1_500_000_000)).cloned().collect();
+    let b: Vec<VehicleState> =
+        a.iter().filter(|s| !(s.vehicle == "stage1" && s.header.stamp.to_nanos() >= 1_500_000_000)).cloned().collect();
     let d = first_divergence(&a, &b).expect("shorter");
     assert_eq!((d.variable, d.a, d.b), (Variable::Count, 20.0, 15.0));
     assert!(near(d.t_s, 1.5));
@@ -115,7 +112,14 @@ fn tolerances_per_variable_and_events() {
     let a: Vec<VehicleState> = (0..5).map(|i| st("v", i)).collect();
     let mut b = a.clone();
     b[2].mass_kg += 0.25;
-    let ev = |t: u64, kind: u8| PhaseEvent { header: header(t), vehicle: "v".into(), phase: 10, next_phase: 10, kind, ..Default::default() };
+    let ev = |t: u64, kind: u8| PhaseEvent {
+        header: header(t),
+        vehicle: "v".into(),
+        phase: 10,
+        next_phase: 10,
+        kind,
+        ..Default::default()
+    };
     let ea = vec![ev(0, PhaseEvent::PHASE_START), ev(NS, PhaseEvent::PHASE_END)];
     let eb = vec![ev(0, PhaseEvent::PHASE_START), ev(NS + 2000, PhaseEvent::PHASE_END)];
     let r = diff(&run_of(a, ea), &run_of(b, eb), None);

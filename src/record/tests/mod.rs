@@ -43,10 +43,7 @@ fn info(deck_text: &str) -> RecordingInfo {
 }
 
 fn header(t_ns: u64) -> Header {
-    Header {
-        stamp: Time::from_nanos(t_ns as i64).expect("test times fit"),
-        frame_id: "j2000".to_string(),
-    }
+    Header { stamp: Time::from_nanos(t_ns as i64).expect("test times fit"), frame_id: "j2000".to_string() }
 }
 
 fn state(i: u64) -> VehicleState {
@@ -59,12 +56,7 @@ fn state(i: u64) -> VehicleState {
         epoch: "1965-03-23T14:24:00 UTC".to_string(),
         position_m: [6.378e6 + t, -2.0 * t, 1.0e3 * t.sin()],
         velocity_m_s: [t.cos(), 7.8e3, -t],
-        attitude: Quaternion {
-            x: 0.0,
-            y: (t * 0.01).sin(),
-            z: 0.0,
-            w: (t * 0.01).cos(),
-        },
+        attitude: Quaternion { x: 0.0, y: (t * 0.01).sin(), z: 0.0, w: (t * 0.01).cos() },
         body_rates_rad_s: [0.0, -0.001 * t, 0.0],
         mass_kg: 30_000.0 - t,
         latitude_deg: 28.5,
@@ -115,12 +107,8 @@ fn decode(type_name: &str, data: &[u8]) -> Sent {
 /// Writes `n` steps of a mixed run; returns (topic, log time, message) in write order.
 fn write_run(rec: &mut Recorder, n: u64) -> Vec<(String, u64, Sent)> {
     let qos = Qos::default();
-    let st = rec
-        .channel_for::<VehicleState>("/mats/stage1/state", qos)
-        .expect("channel");
-    let ev = rec
-        .channel_for::<PhaseEvent>("/mats/events", qos)
-        .expect("channel");
+    let st = rec.channel_for::<VehicleState>("/mats/stage1/state", qos).expect("channel");
+    let ev = rec.channel_for::<PhaseEvent>("/mats/events", qos).expect("channel");
     let clk = rec
         .channel_for::<Clock>(
             "/clock",
@@ -132,17 +120,12 @@ fn write_run(rec: &mut Recorder, n: u64) -> Vec<(String, u64, Sent)> {
         )
         .expect("channel");
     let tf = rec.channel_for::<TFMessage>("/tf", qos).expect("channel");
-    let od = rec
-        .channel_for::<Odometry>("/mats/stage1/odom", qos)
-        .expect("channel");
+    let od = rec.channel_for::<Odometry>("/mats/stage1/odom", qos).expect("channel");
     let cmd = rec
         .channel(
             "/mats/stage1/guidance/command",
             &mats_msgs::GUIDANCE_COMMAND,
-            Qos {
-                history: History::KeepAll,
-                ..qos
-            },
+            Qos { history: History::KeepAll, ..qos },
         )
         .expect("channel");
     let mut sent = Vec::new();
@@ -151,9 +134,7 @@ fn write_run(rec: &mut Recorder, n: u64) -> Vec<(String, u64, Sent)> {
         let s = state(i);
         rec.write(st, t, t, &s).expect("write");
         sent.push(("/mats/stage1/state".to_string(), t, Sent::State(s)));
-        let c = Clock {
-            clock: header(t).stamp,
-        };
+        let c = Clock { clock: header(t).stamp };
         rec.write(clk, t, t, &c).expect("write");
         sent.push(("/clock".to_string(), t, Sent::Clock(c)));
         if i % 10 == 0 {
@@ -166,11 +147,7 @@ fn write_run(rec: &mut Recorder, n: u64) -> Vec<(String, u64, Sent)> {
             };
             rec.write(tf, t, t, &tfm).expect("write");
             sent.push(("/tf".to_string(), t, Sent::Tf(tfm)));
-            let o = Odometry {
-                header: header(t),
-                child_frame_id: "stage1".to_string(),
-                ..Default::default()
-            };
+            let o = Odometry { header: header(t), child_frame_id: "stage1".to_string(), ..Default::default() };
             rec.write(od, t, t, &o).expect("write");
             sent.push(("/mats/stage1/odom".to_string(), t, Sent::Odom(Box::new(o))));
             let g = GuidanceCommand {
@@ -182,11 +159,7 @@ fn write_run(rec: &mut Recorder, n: u64) -> Vec<(String, u64, Sent)> {
                 ..Default::default()
             };
             rec.write(cmd, t, t, &g).expect("write");
-            sent.push((
-                "/mats/stage1/guidance/command".to_string(),
-                t,
-                Sent::Command(g),
-            ));
+            sent.push(("/mats/stage1/guidance/command".to_string(), t, Sent::Command(g)));
         }
         if i % 100 == 0 {
             let e = event(i);
@@ -202,11 +175,7 @@ fn read_back(path: &Path) -> (Vec<(String, u64, Sent)>, Option<RecordError>) {
     let mut stop = None;
     for item in read_messages(path).expect("opens") {
         match item {
-            Ok(m) => got.push((
-                m.topic.to_string(),
-                m.log_time_ns,
-                decode(&m.type_name, &m.data),
-            )),
+            Ok(m) => got.push((m.topic.to_string(), m.log_time_ns, decode(&m.type_name, &m.data))),
             Err(e) => {
                 stop = Some(e);
                 break;
@@ -217,9 +186,5 @@ fn read_back(path: &Path) -> (Vec<(String, u64, Sent)>, Option<RecordError>) {
 }
 
 fn small_chunks() -> RecorderOptions {
-    RecorderOptions {
-        chunk_size_bytes: 16 * 1024,
-        queue_capacity: 2,
-        ..Default::default()
-    }
+    RecorderOptions { chunk_size_bytes: 16 * 1024, queue_capacity: 2, ..Default::default() }
 }

@@ -65,10 +65,7 @@ fn messages(path: &Path) -> Vec<RecordedMessage> {
 }
 
 fn of<T: RosMessage>(msgs: &[RecordedMessage], topic: &str) -> Vec<(u64, T)> {
-    msgs.iter()
-        .filter(|m| &*m.topic == topic)
-        .map(|m| (m.log_time_ns, decode_cdr(&m.data).expect("decodes")))
-        .collect()
+    msgs.iter().filter(|m| &*m.topic == topic).map(|m| (m.log_time_ns, decode_cdr(&m.data).expect("decodes"))).collect()
 }
 
 #[test]
@@ -213,7 +210,8 @@ fn regress_events_and_next_phase() {
     let path = dir.path().join("run.mcap");
     let m = mission("reentry_jettison.toml", &[]);
     let (cap, _) = record(&m, &path);
-    let events: Vec<(u64, PhaseEvent)> = of(&read_messages(&path).unwrap().map(|m| m.unwrap()).collect::<Vec<_>>(), "/mats/events");
+    let events: Vec<(u64, PhaseEvent)> =
+        of(&read_messages(&path).unwrap().map(|m| m.unwrap()).collect::<Vec<_>>(), "/mats/events");
     assert_eq!(events.len(), cap.events.len() + 1, "one RUN_START more");
     assert_eq!(events[0].1.kind, PhaseEvent::RUN_START);
     assert_eq!(events[0].0, 0);
@@ -228,7 +226,8 @@ fn regress_events_and_next_phase() {
         };
         assert_eq!(e.next_phase, expected_next, "{rec:?}");
     }
-    let ends: Vec<_> = events.iter().filter(|(_, e)| e.kind == PhaseEvent::PHASE_END).map(|(_, e)| (e.phase, e.next_phase)).collect();
+    let ends: Vec<_> =
+        events.iter().filter(|(_, e)| e.kind == PhaseEvent::PHASE_END).map(|(_, e)| (e.phase, e.next_phase)).collect();
     assert_eq!(ends, [(10, 20), (20, 30), (30, 30)]);
 }
 

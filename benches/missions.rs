@@ -1,0 +1,59 @@
+//! Whole-mission cost: `mats::mission::run` on the reference decks with a sink that discards
+//! everything (deck loading is done once, outside the timing).
+//!
+//! - `missions/leo_j2_one_day`: point mass + J2, one day, RKF7(8) at the deck's tolerance
+//!   (1e-15; 0.4 mm from the reference, tests/val_leo_j2.rs). Target ≤ 10 ms.
+//! - `missions/leo_sh12_one_day`: EIGEN-6S 12×12 in a uniformly rotating Earth, one day,
+//!   RKF7(8) at the deck's tolerance (0.4 mm, tests/val_leo_sh12.rs). Target ≤ 30 ms.
+//! - `missions/ballistic_sphere`: 46 s drop through the US 1976 atmosphere to the ground,
+//!   with the impact located to 1e-9 s (tests/val_ballistic_sphere.rs).
+//!
+//! Per-step costs of each integrator on a J2 right-hand side are in `benches/integrators.rs`.
+//! Run with `cargo bench --bench missions`.
+
+use std::path::Path;
+
+use criterion::{black_box, criterion_group, criterion_main, Criterion};
+use mats::mission::run::PrintPoint;
+use mats::mission::{Mission, PhaseEventRecord, Sink};
+
+/// Discards print points and events.
+struct NullSink;
+
+impl Sink for NullSink {
+    fn print_point(&mut self, p: &PrintPoint) -> std::io::Result<()> {
+        black_box(p.d.s.t_s);
+        Ok(())
+    }
+    fn event(&mut self, _e: &PhaseEventRecord) -> std::io::Result<()> {
+        Ok(())
+    }
+}
+
+fn deck(name: &str) -> Mission {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("launch_configs").join(name);
+    mats::deck::load_file(&path, &[]).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+fn missions(c: &mut Criterion) {
+    let mut group = c.benchmark_group("missions");
+    for (label, file) in [
+        ("leo_j2_one_day", "leo_j2.toml"),
+        ("leo_sh12_one_day", "leo_sh12.toml"),
+        ("ballistic_sphere", "ballistic_sphere.toml"),
+    ] {
+        let mission = deck(file);
+        let summary = mats::mission::run(&mission, &mut NullSink).expect("reference deck runs");
+        println!(
+            "{label}: {} steps, {} rhs evaluations, final t = {} s",
+            summary.steps, summary.rhs_evaluations, summary.finals[0].1.t_s
+        );
+        group.bench_function(label, |b| {
+            b.iter(|| mats::mission::run(black_box(&mission), &mut NullSink).expect("reference deck runs"))
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, missions);
+criterion_main!(benches);
