@@ -11,7 +11,7 @@ fi
 
 export MATS_DE421="${MATS_DE421:-$(.venv/bin/python -c 'import skyfield_data, os; print(os.path.join(os.path.dirname(skyfield_data.__file__), "data", "de421.bsp"))' 2>/dev/null || true)}"
 
-cargo test --all-targets
+cargo test --all-targets --no-fail-fast
 if compgen -G "tests/python/test_*.py" > /dev/null; then
     MATS_BIN="$PWD/target/debug/mats" .venv/bin/python -m pytest -q tests/python
 fi

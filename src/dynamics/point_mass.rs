@@ -235,8 +235,16 @@ impl<'a> PointMass3Dof<'a> {
         }
     }
 
-    /// The sample (state plus force-model outputs) at `t_s` for state `y`.
+    /// The sample (state plus force-model outputs) at `t_s` for state `y`. Air data outside the
+    /// atmosphere model's range reads as zero here; only a force evaluation needing it fails.
     pub fn sample(&mut self, t_s: f64, t_phase_start_s: f64, y: &[f64]) -> Sample {
+        let fault = self.fault.take();
+        let s = self.sample_inner(t_s, t_phase_start_s, y);
+        self.fault = fault;
+        s
+    }
+
+    fn sample_inner(&mut self, t_s: f64, t_phase_start_s: f64, y: &[f64]) -> Sample {
         let r = Vector3::new(y[0], y[1], y[2]);
         let v = Vector3::new(y[3], y[4], y[5]);
         let mass = self.mass_of(y);

@@ -16,12 +16,15 @@
 //! base. `log_time` is simulation time in ns since the mission's T = 0; the absolute epoch and
 //! its time scale are in the metadata.
 //!
-//! [`RecorderSink`] (in `sink`) is the run loop's sink that turns print points and phase events
-//! into the ROS 2 messages of the contract and records them; [`compare`] reads recorded runs
-//! back and compares them (`mats diff`, `mats rerun`). Apart from those two, this module does
-//! not know what the messages mean; it never talks to ROS.
+//! [`RecorderSink`] (in `sink`, with `encode`) is the run loop's sink that turns print points
+//! and phase events into the ROS 2 messages of the contract and records them; `convert` holds
+//! the conversions it shares with the ROS 2 publisher; [`compare`] reads recorded runs back and
+//! compares them (`mats diff`, `mats rerun`). Apart from those, this module does not know what
+//! the messages mean; it never talks to ROS.
 
 pub mod compare;
+mod convert;
+mod encode;
 mod qos;
 mod reader;
 mod sink;
@@ -32,11 +35,12 @@ mod tests;
 
 pub use qos::{Durability, History, Qos, Reliability};
 pub use reader::{read_info, read_messages, AttachmentInfo, BagInfo, MessageIter, RecordedMessage, TopicInfo};
-pub use sink::{
+pub use convert::{
     applied_from_event, body_state, earth_orientation, enu_orientation, event_kind, fill_odometry, sim_time_ns,
-    topic_token, wire_quaternion, Applied, BodyState, RecorderSink, SinkOptions, StateBuilder, CLOCK_QOS,
-    DEFAULT_NAMESPACE, EARTH_FRAME, EVENTS_QOS, LAUNCH_SITE_FRAME, TELEMETRY_QOS, TF_QOS, TF_STATIC_QOS,
+    topic_token, wire_quaternion, Applied, BodyState, PointSample, StateBuilder, CLOCK_QOS, DEFAULT_NAMESPACE,
+    EARTH_FRAME, EVENTS_QOS, LAUNCH_SITE_FRAME, TELEMETRY_QOS, TF_QOS, TF_STATIC_QOS,
 };
+pub use sink::{RecorderSink, SinkOptions};
 pub use writer::{ChannelId, RecordSink, Recorder, RecorderOptions, RecordingInfo, RecordingStats};
 
 use std::path::PathBuf;

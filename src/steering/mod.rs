@@ -93,7 +93,7 @@ pub struct SteeringInput<'a> {
 /// The attitude whose body x axis is `x` (unit), with body z in the plane of `x` and `-up`
 /// (body z "down"), as an aircraft flying along `x` with wings level relative to `up`.
 pub fn attitude_from_x(x: &Vector3<f64>, up: &Vector3<f64>, fallback_y: &Vector3<f64>) -> UnitQuaternion<f64> {
-    let mut y = up.cross(x);
+    let mut y = x.cross(up);
     if y.norm() < 1e-9 {
         y = *fallback_y;
     }

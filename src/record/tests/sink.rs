@@ -288,19 +288,21 @@ fn guidance_traffic_and_applied_round_trip() {
     assert_eq!(applied_from_event(&ev[1].1), None);
 }
 
-/// A deck that flies before T = 0 cannot be recorded: the run stops with the time named.
+/// A deck that flies before T = 0 cannot be recorded: the run stops (the encoding thread sees
+/// the first negative time within milliseconds; the flight would take far longer) and finish
+/// names the time.
 #[test]
 fn negative_time_stops_the_run_with_a_clear_error() {
     let dir = tempfile::tempdir().unwrap();
     let m = mission(
         "leo_j2.toml",
-        &["phase.10.end=[{ var = \"t_s\", op = \"reach\", value = -100.0 }]", "phase.10.print_interval_s=10"],
+        &["phase.10.end=[{ var = \"t_s\", op = \"reach\", value = -86400.0 }]", "phase.10.print_interval_s=0.1"],
     );
     let rec = Recorder::create(dir.path().join("n.mcap"), &run_info(&m)).unwrap();
     let mut sink = RecorderSink::new(rec, &m, &SinkOptions::default()).unwrap();
     let r = crate::mission::run(&m, &mut sink);
+    assert!(matches!(r, Err(crate::mission::RunError::Cancelled { t_s, .. }) if t_s > -86_400.0), "the run stops: {r:?}");
     assert!(sink.cancelled());
     let e = sink.finish().unwrap_err();
     assert!(matches!(e, RecordError::SimTime { t_s } if t_s < 0.0), "{e}");
-    assert!(matches!(r, Err(crate::mission::RunError::Cancelled { .. })), "the run stops: {r:?}");
 }
