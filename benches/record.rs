@@ -2,10 +2,13 @@
 //! finished file (thread hand-off, chunking, summary, fsync included), per compression, and
 //! the CDR encoding alone as the floor.
 //!
-//! Then the cost of recording a real run: leo_j2 printed at 1 kHz for 20 s of simulation time
-//! (20 000 print points), flown with the sinks of `mats run` (trajectory.csv and print.txt to
+//! Then the cost of recording a real run: leo_j2 printed at 1 kHz for 60 s of simulation time
+//! (60 001 print points), flown with the sinks of `mats run` (trajectory.csv and print.txt to
 //! files) with and without the [`RecorderSink`], as the median of 7 alternating runs each:
-//! the overhead in % of the `--no-record` run, and the recording's MB/s.
+//! wall time, CPU time of the run-loop thread (what the recorder adds to the simulation itself;
+//! its encoding and writing threads run beside it) and CPU time of the whole process, the
+//! overhead of recording in % of the `--no-record` run, and the recording's MB/s. On a machine
+//! whose other cores are busy, the wall-time overhead approaches the process-CPU overhead.
 //!
 //! With `MATS_BENCH_RSS=1`, also the memory of the `mats` binary over one hour of simulation
 //! time at 1 kHz (3.6 M print points; writes about 6 GB of recording and 1.5 GB of text into a
@@ -138,13 +141,38 @@ impl Sink for Null {
     }
 }
 
+/// CPU time of the calling thread, from /proc/thread-self/schedstat (ns on CPU).
+fn thread_cpu() -> Duration {
+    let s = std::fs::read_to_string("/proc/thread-self/schedstat").unwrap_or_default();
+    Duration::from_nanos(s.split_whitespace().next().and_then(|n| n.parse().ok()).unwrap_or(0))
+}
+
+/// CPU time of the whole process (user + system, every thread, ended ones included), from
+/// /proc/self/stat, in clock ticks of 10 ms.
+fn process_cpu() -> Duration {
+    let s = std::fs::read_to_string("/proc/self/stat").unwrap_or_default();
+    let after = s.rsplit_once(')').map_or("", |(_, r)| r);
+    let f: Vec<u64> = after.split_whitespace().filter_map(|x| x.parse().ok()).collect();
+    // Fields 14 and 15 of stat (utime, stime) are the 12th and 13th after the name.
+    let ticks = f.get(10).copied().unwrap_or(0) + f.get(11).copied().unwrap_or(0);
+    Duration::from_millis(ticks * 10)
+}
+
+/// Wall time, run-thread CPU and process CPU of one run, and the recording's size.
+struct Timing {
+    wall: Duration,
+    thread: Duration,
+    process: Duration,
+    bytes: u64,
+}
+
 /// One run with the `mats run` text sinks (`text`) or none, and the recorder (`record`) or
-/// not; returns the wall time and the recording's size.
-fn timed_run(m: &Mission, dir: &Path, text: bool, record: bool) -> (Duration, u64) {
+/// not, everything flushed and finished inside the timing.
+fn timed_run(m: &Mission, dir: &Path, text: bool, record: bool) -> Timing {
     let file = |n: &str| BufWriter::new(File::create(dir.join(n)).expect("creates"));
+    let (t0, c0, p0) = (Instant::now(), thread_cpu(), process_cpu());
     let mut csv = text.then(|| CsvSink::new(file("trajectory.csv"), &m.output.csv_extra).expect("csv"));
     let mut print = text.then(|| TextPrint::new(file("print.txt"), &m.output.print));
-    let t0 = Instant::now();
     let mut rec = record.then(|| {
         let info = RecordingInfo { epoch: m.epoch, ..info() };
         let r = Recorder::create(dir.join("run.mcap"), &info).expect("creates");
@@ -172,49 +200,60 @@ fn timed_run(m: &Mission, dir: &Path, text: bool, record: bool) -> (Duration, u6
         p.finish().expect("print");
     }
     let bytes = rec.map_or(0, |r| r.finish().expect("finishes").bytes);
-    (t0.elapsed(), bytes)
+    Timing { wall: t0.elapsed(), thread: thread_cpu() - c0, process: process_cpu() - p0, bytes }
 }
 
-fn median(mut v: Vec<Duration>) -> Duration {
-    v.sort();
-    v[v.len() / 2]
+/// Median of each measure over runs.
+fn median(v: &[Timing]) -> Timing {
+    let med = |f: &dyn Fn(&Timing) -> Duration| {
+        let mut x: Vec<Duration> = v.iter().map(f).collect();
+        x.sort();
+        x[x.len() / 2]
+    };
+    Timing { wall: med(&|t| t.wall), thread: med(&|t| t.thread), process: med(&|t| t.process), bytes: v[0].bytes }
 }
 
 /// Recording overhead on a real run (see the module doc).
 fn report_run_overhead() {
-    let o = leo_j2_1khz(20.0);
+    const END_S: f64 = 60.0;
+    let points = (END_S * 1000.0) as u64 + 1;
+    let o = leo_j2_1khz(END_S);
     let refs: Vec<&str> = o.iter().map(String::as_str).collect();
     let m = leo_j2(&refs);
     let dir = tempfile::tempdir().expect("tempdir");
     timed_run(&m, dir.path(), true, true); // warm-up
     let (mut plain, mut recorded, mut bare, mut rec_only) = (vec![], vec![], vec![], vec![]);
-    let mut bytes = 0;
     for _ in 0..7 {
-        plain.push(timed_run(&m, dir.path(), true, false).0);
-        let (t, b) = timed_run(&m, dir.path(), true, true);
-        recorded.push(t);
-        bytes = b;
-        bare.push(timed_run(&m, dir.path(), false, false).0);
-        rec_only.push(timed_run(&m, dir.path(), false, true).0);
+        plain.push(timed_run(&m, dir.path(), true, false));
+        recorded.push(timed_run(&m, dir.path(), true, true));
+        bare.push(timed_run(&m, dir.path(), false, false));
+        rec_only.push(timed_run(&m, dir.path(), false, true));
     }
-    let (plain, recorded, bare, rec_only) = (median(plain), median(recorded), median(bare), median(rec_only));
+    let (plain, recorded, bare, rec_only) = (median(&plain), median(&recorded), median(&bare), median(&rec_only));
     let pct = |a: Duration, b: Duration| 100.0 * (b.as_secs_f64() / a.as_secs_f64() - 1.0);
-    let mb_s = |t: Duration| bytes as f64 / 1e6 / t.as_secs_f64();
-    println!("\nleo_j2 at 1 kHz, 20 s of sim time (20001 print points), median of 7:");
-    println!("  mats run sinks (csv + print), --no-record: {:>8.1} ms", plain.as_secs_f64() * 1e3);
+    let ms = |d: Duration| d.as_secs_f64() * 1e3;
+    let mb = recorded.bytes as f64 / 1e6;
+    println!("\nleo_j2 printed at 1 kHz for {END_S} s of sim time ({points} print points), median of 7 runs:");
+    println!("                                     wall ms   run-thread CPU ms   process CPU ms");
+    for (name, t) in [
+        ("mats run sinks, --no-record", &plain),
+        ("mats run sinks + recorder", &recorded),
+        ("run loop alone", &bare),
+        ("run loop + recorder", &rec_only),
+    ] {
+        println!("  {name:<30} {:>9.1} {:>15.1} {:>18.0}", ms(t.wall), ms(t.thread), ms(t.process));
+    }
     println!(
-        "  mats run sinks + recorder:                {:>8.1} ms  overhead {:+.1} %, recording {:.1} MB at {:.1} MB/s",
-        recorded.as_secs_f64() * 1e3,
-        pct(plain, recorded),
-        bytes as f64 / 1e6,
-        mb_s(recorded)
+        "  recording overhead vs --no-record: wall {:+.1} %, run thread {:+.1} %, process CPU {:+.1} %",
+        pct(plain.wall, recorded.wall),
+        pct(plain.thread, recorded.thread),
+        pct(plain.process, recorded.process)
     );
-    println!("  run loop alone (no sinks):                {:>8.1} ms", bare.as_secs_f64() * 1e3);
     println!(
-        "  run loop + recorder only:                 {:>8.1} ms  (+{:.2} µs per print point, {:.1} MB/s)",
-        rec_only.as_secs_f64() * 1e3,
-        (rec_only.as_secs_f64() - bare.as_secs_f64()) * 1e6 / 20_001.0,
-        mb_s(rec_only)
+        "  recording: {mb:.1} MB, {:.0} B per print point; {:.0} MB/s over the recorded run, {:.2} µs CPU per print point in all threads",
+        recorded.bytes as f64 / points as f64,
+        mb / recorded.wall.as_secs_f64(),
+        (rec_only.process.as_secs_f64() - bare.process.as_secs_f64()) * 1e6 / points as f64
     );
 }
 

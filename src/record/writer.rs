@@ -23,6 +23,9 @@ const MESSAGE_RECORD_OVERHEAD: u64 = 1 + 8 + 2 + 4 + 8 + 8;
 /// How often the writer thread looks at its queue while messages flow.
 const POLL_INTERVAL: Duration = Duration::from_millis(1);
 
+/// While messages flow without a pause, the age of the open chunk is checked every this many.
+const AGE_CHECK_EVERY: u32 = 256;
+
 /// How long after the last command the writer thread keeps polling before it blocks.
 const BUSY_WINDOW: Duration = Duration::from_millis(50);
 
@@ -477,36 +480,45 @@ impl<W: RecordSink> Worker<W> {
     /// so a sender never has to wake this thread: a wake-up per message (a futex call and a
     /// context switch) cost several times the write itself. After [`BUSY_WINDOW`] without a
     /// command the thread blocks (until a pending chunk is due) and the next sender wakes it.
+    /// A chunk older than the flush interval is closed when the queue runs empty, or within
+    /// [`AGE_CHECK_EVERY`] messages.
     fn write_loop(&mut self) -> Result<(), McapError> {
         let mut pending_bytes: u64 = 0;
         let mut pending_since: Option<Instant> = None;
-        let mut last_command: Option<Instant> = None;
+        let mut idle_since: Option<Instant> = None;
+        // Messages since the age of the open chunk was last checked (a clock read per message
+        // was a tenth of this thread's time).
+        let mut unchecked: u32 = 0;
         loop {
-            if pending_since.is_some_and(|t0| t0.elapsed() >= self.flush_interval) {
-                self.writer.flush()?;
-                pending_bytes = 0;
-                pending_since = None;
-            }
             let cmd = match self.rx.try_recv() {
                 Ok(cmd) => cmd,
                 Err(TryRecvError::Disconnected) => return Ok(()),
-                Err(TryRecvError::Empty) if last_command.is_some_and(|t| t.elapsed() < BUSY_WINDOW) => {
-                    std::thread::sleep(POLL_INTERVAL);
-                    continue;
+                Err(TryRecvError::Empty) => {
+                    unchecked = 0;
+                    if pending_since.is_some_and(|t0| t0.elapsed() >= self.flush_interval) {
+                        self.writer.flush()?;
+                        pending_bytes = 0;
+                        pending_since = None;
+                    }
+                    let since = *idle_since.get_or_insert_with(Instant::now);
+                    if since.elapsed() < BUSY_WINDOW {
+                        std::thread::sleep(POLL_INTERVAL);
+                        continue;
+                    }
+                    match pending_since {
+                        None => match self.rx.recv() {
+                            Ok(cmd) => cmd,
+                            Err(_) => return Ok(()),
+                        },
+                        Some(t0) => match self.rx.recv_timeout(self.flush_interval.saturating_sub(t0.elapsed())) {
+                            Ok(cmd) => cmd,
+                            Err(RecvTimeoutError::Timeout) => continue,
+                            Err(RecvTimeoutError::Disconnected) => return Ok(()),
+                        },
+                    }
                 }
-                Err(TryRecvError::Empty) => match pending_since {
-                    None => match self.rx.recv() {
-                        Ok(cmd) => cmd,
-                        Err(_) => return Ok(()),
-                    },
-                    Some(t0) => match self.rx.recv_timeout(self.flush_interval.saturating_sub(t0.elapsed())) {
-                        Ok(cmd) => cmd,
-                        Err(RecvTimeoutError::Timeout) => continue,
-                        Err(RecvTimeoutError::Disconnected) => return Ok(()),
-                    },
-                },
             };
-            last_command = Some(Instant::now());
+            idle_since = None;
             match cmd {
                 Command::Channel { id, topic, schema_name, schema_data, metadata } => {
                     let schema_id = self.writer.add_schema(schema_name, "ros2msg", schema_data.as_bytes())?;
@@ -520,7 +532,12 @@ impl<W: RecordSink> Worker<W> {
                     let t0 = *pending_since.get_or_insert_with(Instant::now);
                     // If the caller's pool of spare buffers is full, this one is freed.
                     let _ = self.spare.try_send(data);
-                    if pending_bytes >= self.chunk_size || t0.elapsed() >= self.flush_interval {
+                    unchecked += 1;
+                    let too_old = unchecked >= AGE_CHECK_EVERY && {
+                        unchecked = 0;
+                        t0.elapsed() >= self.flush_interval
+                    };
+                    if pending_bytes >= self.chunk_size || too_old {
                         self.writer.flush()?;
                         pending_bytes = 0;
                         pending_since = None;

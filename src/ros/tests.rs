@@ -350,6 +350,7 @@ fn query(seq: u64, kind: InterruptKind, d: &Derived) -> GuidanceQuery<'_> {
 }
 
 #[test]
+#[ignore = "DDS discovery timing on a loaded machine; scripts/test.sh runs these with retries"]
 fn dds_lockstep_answers_every_query_in_order() {
     let domain = 61;
     let _peer = peer::spawn(domain, "/mats", "probe", echo);
@@ -376,6 +377,7 @@ fn dds_lockstep_answers_every_query_in_order() {
 }
 
 #[test]
+#[ignore = "DDS discovery timing on a loaded machine; scripts/test.sh runs these with retries"]
 fn dds_timeout_without_peer_is_bounded() {
     let mut node = node_on(62);
     let mut link = node.guidance_link("probe").unwrap();
@@ -405,6 +407,7 @@ fn garbage(q: &crate::interface::mats_msgs::GuidanceQuery) -> Vec<GuidanceComman
 }
 
 #[test]
+#[ignore = "DDS discovery timing on a loaded machine; scripts/test.sh runs these with retries"]
 fn dds_stale_and_undecodable_answers_are_discarded() {
     let domain = 63;
     let _peer = peer::spawn(domain, "/mats", "probe", garbage);
@@ -426,6 +429,7 @@ fn dds_stale_and_undecodable_answers_are_discarded() {
 }
 
 #[test]
+#[ignore = "DDS discovery timing on a loaded machine; scripts/test.sh runs these with retries"]
 fn dds_peer_leaving_is_disconnected_not_a_hang() {
     let domain = 64;
     let peer = peer::spawn(domain, "/mats", "probe", echo);
@@ -446,6 +450,7 @@ fn dds_peer_leaving_is_disconnected_not_a_hang() {
 }
 
 #[test]
+#[ignore = "DDS discovery timing on a loaded machine; scripts/test.sh runs these with retries"]
 fn dds_publishers_start_and_reject_bad_vehicle_names() {
     let mut node = node_on(65);
     let d = derived_at(0.0, Vector3::new(6.4e6, 0.0, 0.0), Vector3::zeros());
@@ -468,6 +473,7 @@ fn dds_publishers_start_and_reject_bad_vehicle_names() {
 }
 
 #[test]
+#[ignore = "DDS discovery timing on a loaded machine; scripts/test.sh runs these with retries"]
 fn dds_replay_republishes_the_recorded_bytes_with_their_timing() {
     use futures::StreamExt;
     use ros2_client::{MessageTypeName, Name, NodeName, NodeOptions};
