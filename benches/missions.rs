@@ -31,8 +31,13 @@ impl Sink for NullSink {
 }
 
 fn deck(name: &str) -> Mission {
+    deck_with(name, &[])
+}
+
+fn deck_with(name: &str, overrides: &[&str]) -> Mission {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("launch_configs").join(name);
-    mats::deck::load_file(&path, &[]).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+    let overrides: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
+    mats::deck::load_file(&path, &overrides).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
 fn missions(c: &mut Criterion) {
@@ -41,6 +46,8 @@ fn missions(c: &mut Criterion) {
         ("leo_j2_one_day", "leo_j2.toml"),
         ("leo_sh12_one_day", "leo_sh12.toml"),
         ("ballistic_sphere", "ballistic_sphere.toml"),
+        ("two_stage_to_orbit_all_print_points", "two_stage_to_orbit.toml"),
+        ("orbit_apsides_21_located_events", "orbit_apsides.toml"),
     ] {
         let mission = deck(file);
         let summary = mats::mission::run(&mission, &mut NullSink).expect("reference deck runs");
@@ -52,6 +59,15 @@ fn missions(c: &mut Criterion) {
             b.iter(|| mats::mission::run(black_box(&mission), &mut NullSink).expect("reference deck runs"))
         });
     }
+    // Event-location overhead: the apsides deck against the same flight ended by a clock
+    // criterion at the same time (no crossings to locate, same print interval).
+    let clock_only = deck_with(
+        "orbit_apsides.toml",
+        &["phase.10.end=[{ var = \"t_s\", op = \"reach\", value = 67364.70199288978 }]", "phase.20.repeat.count=1"],
+    );
+    group.bench_function("orbit_apsides_clock_only_same_span", |b| {
+        b.iter(|| mats::mission::run(black_box(&clock_only), &mut NullSink).expect("deck runs"))
+    });
     group.finish();
 }
 

@@ -43,9 +43,8 @@
 //! `RUN_START` (a separating vehicle's `Separation` event becomes its `RUN_START`, detail
 //! kept). [`RecorderSink::record_error`] writes `ERROR`.
 //!
-//! Attitude, body rates and sensed acceleration come from [`body_state`], the one place to fill
+//! Attitude, body rates and sensed acceleration come from [`super::body_state`], the one place to fill
 //! them when the engine has attitude (3DOF today: identity, zero).
-
 
 use super::convert::{PointSample, DEFAULT_NAMESPACE};
 use super::encode::Encoder;
