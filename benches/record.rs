@@ -151,10 +151,10 @@ fn thread_cpu() -> Duration {
 /// /proc/self/stat, in clock ticks of 10 ms.
 fn process_cpu() -> Duration {
     let s = std::fs::read_to_string("/proc/self/stat").unwrap_or_default();
-    let after = s.rsplit_once(')').map_or("", |(_, r)| r);
-    let f: Vec<u64> = after.split_whitespace().filter_map(|x| x.parse().ok()).collect();
+    let after: Vec<&str> = s.rsplit_once(')').map_or("", |(_, r)| r).split_whitespace().collect();
     // Fields 14 and 15 of stat (utime, stime) are the 12th and 13th after the name.
-    let ticks = f.get(10).copied().unwrap_or(0) + f.get(11).copied().unwrap_or(0);
+    let field = |i: usize| after.get(i).and_then(|x| x.parse::<u64>().ok()).unwrap_or(0);
+    let ticks = field(11) + field(12);
     Duration::from_millis(ticks * 10)
 }
 
@@ -170,6 +170,10 @@ struct Timing {
 /// not, everything flushed and finished inside the timing.
 fn timed_run(m: &Mission, dir: &Path, text: bool, record: bool) -> Timing {
     let file = |n: &str| BufWriter::new(File::create(dir.join(n)).expect("creates"));
+    // Freeing the pages of the previous run's files (truncation) is not part of this run.
+    for n in ["trajectory.csv", "print.txt", "run.mcap"] {
+        let _ = std::fs::remove_file(dir.join(n));
+    }
     let (t0, c0, p0) = (Instant::now(), thread_cpu(), process_cpu());
     let mut csv = text.then(|| CsvSink::new(file("trajectory.csv"), &m.output.csv_extra).expect("csv"));
     let mut print = text.then(|| TextPrint::new(file("print.txt"), &m.output.print));

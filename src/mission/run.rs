@@ -602,10 +602,15 @@ fn fly_phase(
         let (ta, tb) = (integ.t_prev(), integ.t());
         // Non-clock criteria: sample at the step end and at the maximum check interval inside.
         let mut earliest: Option<(f64, Vec<usize>)> = None;
-        let d_end = derive(&mut sys, tb, integ.y());
+        // Derive the end state only when a located criterion, a print or an interrupt needs it.
+        let located = targets.iter().any(Option::is_none);
+        let serviced = next_print == Some(tb) || next_interrupt == Some(tb);
+        let d_end = (located || serviced).then(|| derive(&mut sys, tb, integ.y()));
         let mut g_end = [0.0; MAX_CRITERIA];
-        for (g, c) in g_end.iter_mut().zip(&criteria) {
-            *g = c.g(c.var.eval(&d_end));
+        if let Some(d) = &d_end {
+            for (g, c) in g_end.iter_mut().zip(&criteria) {
+                *g = c.g(c.var.eval(d));
+            }
         }
         let span = (tb - ta).abs();
         let subs =
@@ -672,13 +677,15 @@ fn fly_phase(
                 return Ok((fired_text(fired), None));
             }
             if next_print == Some(tb) {
-                sink.print_point(&PrintPoint { vehicle: name, phase: phase.id, d: &d_end })?;
+                let d = d_end.as_ref().expect("derived at a print time");
+                sink.print_point(&PrintPoint { vehicle: name, phase: phase.id, d })?;
                 k_print += 1;
                 next_print = phase.print_interval_s.map(|dt| t0 + dir * dt * k_print as f64);
             }
             if next_interrupt == Some(tb) {
                 let g = phase.guidance.as_ref().expect("periodic interrupts come from a guidance config");
-                let out = interrupt(env, vehicle, phase, g, InterruptKind::Periodic, &d_end, &mut sys, &mut held, sink, summary)?;
+                let d = d_end.as_ref().expect("derived at an interrupt time");
+                let out = interrupt(env, vehicle, phase, g, InterruptKind::Periodic, d, &mut sys, &mut held, sink, summary)?;
                 k_interrupt += 1;
                 next_interrupt = every.map(|dt| t0 + dir * dt * k_interrupt as f64);
                 if let Some(stop) = out {

@@ -33,13 +33,13 @@ mod writer;
 #[cfg(test)]
 mod tests;
 
-pub use qos::{Durability, History, Qos, Reliability};
-pub use reader::{read_info, read_messages, AttachmentInfo, BagInfo, MessageIter, RecordedMessage, TopicInfo};
 pub use convert::{
     applied_from_event, body_state, earth_orientation, enu_orientation, event_kind, fill_odometry, sim_time_ns,
     topic_token, wire_quaternion, Applied, BodyState, PointSample, StateBuilder, CLOCK_QOS, DEFAULT_NAMESPACE,
     EARTH_FRAME, EVENTS_QOS, LAUNCH_SITE_FRAME, TELEMETRY_QOS, TF_QOS, TF_STATIC_QOS,
 };
+pub use qos::{Durability, History, Qos, Reliability};
+pub use reader::{read_info, read_messages, AttachmentInfo, BagInfo, MessageIter, RecordedMessage, TopicInfo};
 pub use sink::{RecorderSink, SinkOptions};
 pub use writer::{ChannelId, RecordSink, Recorder, RecorderOptions, RecordingInfo, RecordingStats};
 

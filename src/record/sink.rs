@@ -59,8 +59,9 @@ use std::sync::Arc;
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
-/// Items the queue to the encoding thread holds before the run loop waits.
-const QUEUE_CAPACITY: usize = 4096;
+/// Items the queue to the encoding thread holds before the run loop waits (about 300 kB, so
+/// the slots stay in cache; 1024 print points are several poll intervals of the fastest run).
+const QUEUE_CAPACITY: usize = 1024;
 /// How often the encoding thread looks at its queue while items flow.
 const POLL_INTERVAL: Duration = Duration::from_millis(1);
 /// How long after the last item the encoding thread keeps polling before it blocks.
@@ -79,7 +80,6 @@ impl Default for SinkOptions {
         Self { namespace: DEFAULT_NAMESPACE.to_string() }
     }
 }
-
 
 /// What the run loop hands to the encoding thread.
 enum Item {
@@ -172,7 +172,14 @@ impl RecorderSink {
     /// Records, in real-time mode, that the command answering query `command_sequence` was
     /// applied at the interrupt of query `interrupt_sequence` (sim time `t_s`, `phase`), as an
     /// `INTERRUPT` event on `<ns>/events` whose detail [`super::applied_from_event`] parses back.
-    pub fn record_applied(&mut self, vehicle: &str, phase: u32, t_s: f64, command_sequence: u64, interrupt_sequence: u64) {
+    pub fn record_applied(
+        &mut self,
+        vehicle: &str,
+        phase: u32,
+        t_s: f64,
+        command_sequence: u64,
+        interrupt_sequence: u64,
+    ) {
         self.send(Item::Applied { vehicle: vehicle.to_string(), phase, t_s, command_sequence, interrupt_sequence });
     }
 
@@ -202,7 +209,9 @@ impl Drop for RecorderSink {
     fn drop(&mut self) {
         if self.worker.is_some() {
             match self.finish_inner() {
-                Ok(_) => eprintln!("mats: recording {} was not finished explicitly; finished on drop", self.path.display()),
+                Ok(_) => {
+                    eprintln!("mats: recording {} was not finished explicitly; finished on drop", self.path.display())
+                }
                 Err(e) => eprintln!("mats: recording could not be finished on drop: {e}"),
             }
         }

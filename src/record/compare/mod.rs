@@ -17,8 +17,8 @@ use crate::interface::mats_msgs::{PhaseEvent, VehicleState};
 use crate::interface::{decode_cdr, RosMessage};
 use std::collections::HashMap;
 use std::fmt;
-use Variable as V;
 use std::path::{Path, PathBuf};
+use Variable as V;
 
 fn t_s(s: &VehicleState) -> f64 {
     s.header.stamp.to_nanos() as f64 * 1e-9

@@ -74,7 +74,6 @@ pub enum Variable {
     Count,
 }
 
-
 /// Every field compared bit for bit by [`first_divergence`], in that order.
 pub const STATE_FIELDS: [Variable; 28] = [
     V::Time,
@@ -314,4 +313,3 @@ fn norm(v: &[f64; 3]) -> f64 {
 fn sub(a: &[f64; 3], b: &[f64; 3]) -> [f64; 3] {
     [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
 }
-

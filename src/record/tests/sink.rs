@@ -301,7 +301,10 @@ fn negative_time_stops_the_run_with_a_clear_error() {
     let rec = Recorder::create(dir.path().join("n.mcap"), &run_info(&m)).unwrap();
     let mut sink = RecorderSink::new(rec, &m, &SinkOptions::default()).unwrap();
     let r = crate::mission::run(&m, &mut sink);
-    assert!(matches!(r, Err(crate::mission::RunError::Cancelled { t_s, .. }) if t_s > -86_400.0), "the run stops: {r:?}");
+    assert!(
+        matches!(r, Err(crate::mission::RunError::Cancelled { t_s, .. }) if t_s > -86_400.0),
+        "the run stops: {r:?}"
+    );
     assert!(sink.cancelled());
     let e = sink.finish().unwrap_err();
     assert!(matches!(e, RecordError::SimTime { t_s } if t_s < 0.0), "{e}");
