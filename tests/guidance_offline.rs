@@ -3,20 +3,10 @@
 //! and held, that a phase request ends the phase, that invalid commands follow the policy, and
 //! that the same commands give a bit-identical trajectory.
 
-use mats::mission::run::PrintPoint;
-use mats::mission::{PhaseEventKind, PhaseEventRecord, RunError, Sink};
+use mats::mission::{PhaseEventKind, PhaseEventRecord, RunError};
 
-#[derive(Default)]
-struct Events(Vec<PhaseEventRecord>);
-impl Sink for Events {
-    fn print_point(&mut self, _p: &PrintPoint) -> std::io::Result<()> {
-        Ok(())
-    }
-    fn event(&mut self, e: &PhaseEventRecord) -> std::io::Result<()> {
-        self.0.push(e.clone());
-        Ok(())
-    }
-}
+mod common;
+use common::Events;
 
 const DECK: &str = r#"
 [mission]

@@ -1,20 +1,10 @@
 //! Phase sequencer rules: ties, earliest criterion wins, jump loops are caught, zero-duration
 //! phases, backward integration, and the maximum check interval catching a short excursion.
 
-use mats::mission::run::PrintPoint;
-use mats::mission::{PhaseEventKind, PhaseEventRecord, RunError, Sink};
+use mats::mission::{PhaseEventKind, PhaseEventRecord, RunError};
 
-#[derive(Default)]
-struct Events(Vec<PhaseEventRecord>);
-impl Sink for Events {
-    fn print_point(&mut self, _p: &PrintPoint) -> std::io::Result<()> {
-        Ok(())
-    }
-    fn event(&mut self, e: &PhaseEventRecord) -> std::io::Result<()> {
-        self.0.push(e.clone());
-        Ok(())
-    }
-}
+mod common;
+use common::Events;
 
 const BASE: &str = r#"
 [mission]

@@ -76,7 +76,7 @@ fn val_leo_j2_every_integrator_family() {
         let ov: Vec<String> = ov.iter().map(|s| s.to_string()).collect();
         let (dr, dv, evals) = final_error(&ov);
         println!("{label:<28} |dr| = {dr:.3e} m, |dv| = {dv:.3e} m/s, {evals} rhs evaluations");
-        if !(dr < *bound) {
+        if dr.is_nan() || dr >= *bound {
             failures.push(format!("{label}: {dr} m ≥ {bound} m"));
         }
     }

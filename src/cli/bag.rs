@@ -136,7 +136,7 @@ fn tolerances(args: &[String]) -> Result<Tolerances> {
     let mut tol = Tolerances::default();
     let number = |s: &str, what: &str| -> Result<f64> {
         let x: f64 = s.trim().parse().with_context(|| format!("--tol {what}: `{s}` is not a number"))?;
-        if !(x >= 0.0) {
+        if x.is_nan() || x < 0.0 {
             bail!("--tol {what}: {x} must be a non-negative number");
         }
         Ok(x)

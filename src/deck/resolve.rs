@@ -50,31 +50,18 @@ pub const ORBITAL_PRINT: &[Var] = &[
 pub fn syntax_error(text: &str, file: &str, e: &toml::de::Error) -> DeckError {
     let location = e.span().map(|s| Location::of_offset(text, s.start));
     let msg = e.message();
-    if let Some(rest) = msg.strip_prefix("unknown field `") {
-        if let Some((key, tail)) = rest.split_once('`') {
-            let expected: Vec<&str> = tail.split('`').skip(1).step_by(2).collect();
-            let suggestion = suggest(key, expected.iter().copied()).first().map(|s| s.to_string());
-            return DeckError::UnknownKey {
-                file: file.to_owned(),
-                location,
-                key: key.to_owned(),
-                table: table_at(text, e.span().map_or(0, |s| s.start)),
-                suggestion,
-            };
-        }
-    }
-    if let Some(rest) = msg.strip_prefix("unknown variant `") {
-        if let Some((key, tail)) = rest.split_once('`') {
-            let expected: Vec<&str> = tail.split('`').skip(1).step_by(2).collect();
-            let suggestion = suggest(key, expected.iter().copied()).first().map(|s| s.to_string());
-            return DeckError::UnknownKey {
-                file: file.to_owned(),
-                location,
-                key: key.to_owned(),
-                table: table_at(text, e.span().map_or(0, |s| s.start)),
-                suggestion,
-            };
-        }
+    // serde's standard wording: "unknown field `x`, expected one of `a`, `b`" (or "variant").
+    let unknown = msg.strip_prefix("unknown field `").or_else(|| msg.strip_prefix("unknown variant `"));
+    if let Some((key, tail)) = unknown.and_then(|rest| rest.split_once('`')) {
+        let expected: Vec<&str> = tail.split('`').skip(1).step_by(2).collect();
+        let suggestion = suggest(key, expected.iter().copied()).first().map(|s| s.to_string());
+        return DeckError::UnknownKey {
+            file: file.to_owned(),
+            location,
+            key: key.to_owned(),
+            table: table_at(text, e.span().map_or(0, |s| s.start)),
+            suggestion,
+        };
     }
     DeckError::Syntax { file: file.to_owned(), location, message: msg.trim().to_owned() }
 }

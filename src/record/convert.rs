@@ -293,7 +293,7 @@ pub fn event_kind(kind: PhaseEventKind) -> u8 {
     }
 }
 
-/// A real-time guidance application, as recorded by [`RecorderSink::record_applied`].
+/// A real-time guidance application, as recorded by [`super::RecorderSink::record_applied`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Applied {
     /// Sequence number of the command applied (the query it answered).
@@ -309,7 +309,7 @@ pub(super) fn applied_detail(command_sequence: u64, interrupt_sequence: u64) -> 
     format!("{APPLIED_PREFIX}{command_sequence}{APPLIED_MIDDLE}{interrupt_sequence}")
 }
 
-/// The application recorded by [`RecorderSink::record_applied`] in `e`, if `e` is one.
+/// The application recorded by [`super::RecorderSink::record_applied`] in `e`, if `e` is one.
 pub fn applied_from_event(e: &PhaseEvent) -> Option<Applied> {
     if e.kind != PhaseEvent::INTERRUPT {
         return None;

@@ -92,7 +92,7 @@ enum Item {
     Error(String),
 }
 
-/// Records a run: a [`Sink`] for [`crate::mission::run`] that writes print points and events as
+/// Records a run: a [`Sink`] for [`crate::mission::run()`] that writes print points and events as
 /// the ROS 2 messages of the module doc. A failed write (disk full) or a time that cannot be
 /// recorded makes [`cancelled`](Sink::cancelled) true, so the run stops within a few steps;
 /// the error is returned by [`finish`](Self::finish), which must be called on every path (it

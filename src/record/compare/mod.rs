@@ -452,6 +452,11 @@ impl fmt::Display for Violation {
     }
 }
 
+/// Whether `x` is within `tol`; false for NaN.
+fn within(x: f64, tol: f64) -> bool {
+    x <= tol
+}
+
 impl DiffReport {
     /// Everything that fails `tol`: variables beyond their tolerance, vehicles in one
     /// recording only, unmatched states, and (with a `t_s` tolerance) differing event
@@ -467,7 +472,7 @@ impl DiffReport {
             }
             for d in &v.variables {
                 let Some(t) = tol.of(d.variable) else { continue };
-                if !(d.max_abs <= t) {
+                if !within(d.max_abs, t) {
                     out.push(Violation::Variable {
                         vehicle: v.vehicle.clone(),
                         variable: d.variable,
@@ -487,7 +492,7 @@ impl DiffReport {
                 *k += 1;
                 if !p.same_kind() {
                     out.push(Violation::EventMismatch { vehicle: p.vehicle.clone(), index: i });
-                } else if let Some(dt) = p.dt_s().filter(|dt| !(dt.abs() <= t)) {
+                } else if let Some(dt) = p.dt_s().filter(|dt| !within(dt.abs(), t)) {
                     out.push(Violation::EventTime { vehicle: p.vehicle.clone(), index: i, dt_s: dt, tol: t });
                 }
             }

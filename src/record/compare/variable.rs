@@ -74,7 +74,7 @@ pub enum Variable {
     Count,
 }
 
-/// Every field compared bit for bit by [`first_divergence`], in that order.
+/// Every field compared bit for bit by [`super::first_divergence`], in that order.
 pub const STATE_FIELDS: [Variable; 28] = [
     V::Time,
     V::Phase,
@@ -290,7 +290,7 @@ impl Variable {
         }
     }
 
-    /// The bits compared by [`first_divergence`] (the f64 bits; the stamp as ns).
+    /// The bits compared by [`super::first_divergence`] (the f64 bits; the stamp as ns).
     pub(super) fn bits(self, s: &VehicleState) -> u64 {
         match self {
             V::Time => s.header.stamp.to_nanos() as u64,

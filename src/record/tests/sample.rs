@@ -83,7 +83,7 @@ fn write_every_type(rec: &mut Recorder, i: u64) {
             attitude: quat,
             body_rates_rad_s: [0.0, 0.01 * f, 0.0],
             throttle: vec![1.0, 0.1 * (i % 10) as f64],
-            engine_on: vec![true, i % 2 == 0],
+            engine_on: vec![true, i.is_multiple_of(2)],
             phase_request: GuidanceCommand::PHASE_REQUEST_NONE,
             jump_to_phase: 0,
         }

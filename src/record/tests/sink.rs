@@ -76,7 +76,7 @@ fn sim_time_ns_rounds_to_nearest_and_refuses_negative() {
     assert_eq!(sim_time_ns(1.4e-9).unwrap(), 1);
     assert_eq!(sim_time_ns(1.6e-9).unwrap(), 2);
     // 2386.379175... s of the re-entry deck: the nearest ns of the exact product.
-    let t = 2386.379_175_123_456_7;
+    let t = 2_386.379_175_123_456_7;
     assert_eq!(sim_time_ns(t).unwrap(), 2_386_379_175_123);
     for bad in [-1e-9, -1.0, f64::NAN, f64::INFINITY, 3.0e9] {
         let e = sim_time_ns(bad).unwrap_err();
