@@ -18,10 +18,10 @@ pub mod dynamics;
 pub mod env;
 /// Frames and coordinate conversions.
 pub mod frame;
-/// Rust mirrors of the mats_msgs interface package and the standard ROS types, with CDR.
-pub mod interface;
 /// Numerical integrators driven step by step.
 pub mod integrate;
+/// Rust mirrors of the mats_msgs interface package and the standard ROS types, with CDR.
+pub mod interface;
 /// Missions: configuration and the run loop.
 pub mod mission;
 /// NASA NESC atmospheric check cases: reference envelopes and comparison.
@@ -32,15 +32,15 @@ pub mod output;
 pub mod phase;
 /// MCAP recording and reading.
 pub mod record;
-/// Vehicle propulsion: engines.
-pub mod vehicle;
-/// Table interpolation, 1–4 dimensions.
-pub mod table;
-/// Epochs and time scales (hifitime at the edges).
-pub mod time;
 /// The ROS 2 co-simulation node (ros2-client on tokio): publishers and the lockstep guidance link.
 pub mod ros;
 /// Open-loop attitude steering laws.
 pub mod steering;
+/// Table interpolation, 1–4 dimensions.
+pub mod table;
+/// Epochs and time scales (hifitime at the edges).
+pub mod time;
 /// The symbol table of computed variables.
 pub mod vars;
+/// Vehicle propulsion: engines.
+pub mod vehicle;

@@ -38,6 +38,19 @@ pub struct RunArgs {
     /// Write the recording to PATH instead of <out>/run.mcap.
     #[arg(long, value_name = "PATH")]
     pub record: Option<PathBuf>,
+    /// Run as a ROS 2 node: publish /clock, states, odometry, /tf and events, and answer the
+    /// deck's guidance interrupts from an external node (lockstep).
+    #[arg(long)]
+    pub ros: bool,
+    /// ROS 2 namespace of the topics.
+    #[arg(long, default_value = "/mats", requires = "ros")]
+    pub ros_namespace: String,
+    /// DDS domain id.
+    #[arg(long, default_value_t = 0, requires = "ros")]
+    pub ros_domain: u16,
+    /// Talk DDS on the loopback interface only.
+    #[arg(long, requires = "ros")]
+    pub ros_loopback: bool,
 }
 
 /// Run `mats run`.
@@ -170,7 +183,26 @@ fn run(args: &RunArgs, stop: &Arc<AtomicBool>) -> Result<()> {
         }
         fan.push(&mut progress);
         fan.push(&mut stop_request);
-        mats::mission::run(&mission, &mut fan)
+        if args.ros {
+            let cfg = mats::ros::RosConfig {
+                namespace: args.ros_namespace.clone(),
+                domain_id: args.ros_domain,
+                loopback_only: args.ros_loopback,
+                frame_id: mission.frame.name().to_owned(),
+                ..mats::ros::RosConfig::default()
+            };
+            let mut node = mats::ros::RosNode::start(cfg).context("starting the ROS 2 node")?;
+            let mut links = mats::ros::VehicleLinks::new(&mut node, &mission).context("creating guidance links")?;
+            let mut ros = mats::ros::RosSink::new(&mut node, &mission).context("creating publishers")?;
+            let result = {
+                fan.push(&mut ros);
+                mats::mission::run_with_guidance(&mission, &mut fan, &mut links)
+            };
+            ros.finish().context("publishing on ROS 2")?;
+            result
+        } else {
+            mats::mission::run(&mission, &mut fan)
+        }
     };
     if let Some(bar) = progress.bar.take() {
         bar.finish_and_clear();

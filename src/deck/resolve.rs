@@ -5,14 +5,14 @@ use super::locate::locate;
 use super::schema::*;
 use super::{DeckError, Location};
 use crate::body::{CentralBody, Ellipsoid};
+use crate::env::ephemeris::Body;
 use crate::env::gravity::ZonalSet;
 use crate::frame::{B1950Realisation, EarthRotation, InertialFrames};
 use crate::integrate::{Method, StepControl};
 use crate::mission::{InitialState, IntegrationFrame, Mission, OutputConfig, Vehicle};
-use crate::env::ephemeris::Body;
 use crate::phase::{
-    AltitudeTable, AtmosphereConfig, AtmosphereTables, Criterion, CrossOp, ForceConfig, GravityConfig, MassChange, Phase,
-    Repeat, SrpConfig, WindConfig,
+    AltitudeTable, AtmosphereConfig, AtmosphereTables, Criterion, CrossOp, ForceConfig, GravityConfig, MassChange,
+    Phase, Repeat, SrpConfig, WindConfig,
 };
 use crate::vars::elements::Elements;
 use crate::vars::{suggest, Var};
@@ -125,7 +125,12 @@ impl Ctx<'_> {
 }
 
 /// Resolve a parsed deck into a mission.
-pub fn resolve(input: DeckInput, text: &str, file: &str, base_dir: Option<&std::path::Path>) -> Result<Mission, DeckError> {
+pub fn resolve(
+    input: DeckInput,
+    text: &str,
+    file: &str,
+    base_dir: Option<&std::path::Path>,
+) -> Result<Mission, DeckError> {
     let cx = Ctx { text, file };
     let epoch =
         crate::time::parse_epoch(&input.mission.epoch).map_err(|e| cx.invalid(&["mission", "epoch"], e.to_string()))?;
@@ -315,7 +320,12 @@ fn resolve_vehicle(
         None => *own.first().ok_or_else(|| cx.invalid(&["vehicle", name], format!("vehicle `{name}` has no phase")))?,
     };
     let initial = resolve_initial(cx, name, &v.initial, names, phases, body)?;
-    let propellant_kg = cx.check(&p("propellant_kg"), v.propellant_kg.unwrap_or(0.0), |x| x >= 0.0 && x < mass_kg, "must be in [0, mass_kg)")?;
+    let propellant_kg = cx.check(
+        &p("propellant_kg"),
+        v.propellant_kg.unwrap_or(0.0),
+        |x| x >= 0.0 && x < mass_kg,
+        "must be in [0, mass_kg)",
+    )?;
     let engines = resolve_engines(cx, name, v)?;
     Ok(Vehicle { name: name.to_owned(), mass_kg, area_m2, cd, initial, first_phase, propellant_kg, engines })
 }
@@ -730,7 +740,9 @@ fn supersede(cx: &Ctx, key: &str, p: &PhaseInput, ph: &mut Phase, body: &Central
         let path = |k: &'static str| ["phase", key, "srp", k];
         let shadow = s.shadow.clone().unwrap_or_else(|| "conical".into());
         if !["none", "cylindrical", "conical"].contains(&shadow.as_str()) {
-            return Err(cx.invalid(&path("shadow"), format!("unknown shadow model `{shadow}` (none, cylindrical, conical)")));
+            return Err(
+                cx.invalid(&path("shadow"), format!("unknown shadow model `{shadow}` (none, cylindrical, conical)"))
+            );
         }
         ph.forces.srp = Some(SrpConfig {
             area_m2: cx.check(&path("area_m2"), s.area_m2, |x| x >= 0.0, "must not be negative")?,
@@ -816,7 +828,10 @@ fn resolve_gravity(cx: &Ctx, key: &str, g: &GravityInput, body: &CentralBody) ->
         other => {
             let s = suggest(other, ["none", "point", "zonal", "harmonics"]);
             let hint = s.first().map(|s| format!("; did you mean `{s}`?")).unwrap_or_default();
-            Err(cx.invalid(&path("model"), format!("unknown gravity model `{other}` (none, point, zonal, harmonics){hint}")))
+            Err(cx.invalid(
+                &path("model"),
+                format!("unknown gravity model `{other}` (none, point, zonal, harmonics){hint}"),
+            ))
         }
     }
 }
@@ -837,7 +852,8 @@ fn resolve_atmosphere(cx: &Ctx, key: &str, a: &AtmosphereInput) -> Result<Atmosp
             format!("rho0_kg_m3 / scale_height_m / ref_alt_m apply only to the exponential model, not `{}`", a.model),
         ));
     }
-    let table = |name: &'static str, t: &Option<AltitudeTable>| altitude_table(cx, &["phase", key, "atmosphere", name], t);
+    let table =
+        |name: &'static str, t: &Option<AltitudeTable>| altitude_table(cx, &["phase", key, "atmosphere", name], t);
     let tables = AtmosphereTables {
         temperature_k: table("temperature_k", &a.temperature_k)?,
         pressure_pa: table("pressure_pa", &a.pressure_pa)?,
@@ -867,7 +883,10 @@ fn resolve_atmosphere(cx: &Ctx, key: &str, a: &AtmosphereInput) -> Result<Atmosp
 fn altitude_table(cx: &Ctx, path: &[&str], t: &Option<AltitudeTable>) -> Result<Option<AltitudeTable>, DeckError> {
     let Some(spec) = t else { return Ok(None) };
     if spec.args.len() != 1 || spec.args[0] != "alt_m" {
-        return Err(cx.invalid(path, format!("an altitude profile takes one argument, args = [\"alt_m\"], not {:?}", spec.args)));
+        return Err(cx.invalid(
+            path,
+            format!("an altitude profile takes one argument, args = [\"alt_m\"], not {:?}", spec.args),
+        ));
     }
     crate::table::Table::from_spec(spec).map_err(|e| cx.invalid(path, e.to_string()))?;
     Ok(Some(spec.clone()))
@@ -877,7 +896,9 @@ fn resolve_wind(cx: &Ctx, key: &str, w: &WindInput) -> Result<WindConfig, DeckEr
     let path = |k: &'static str| ["phase", key, "wind", k];
     let tables = w.north_m_s.is_some() || w.east_m_s.is_some() || w.down_m_s.is_some();
     match (w.ned_m_s, tables) {
-        (Some(_), true) => Err(cx.invalid(&["phase", key, "wind"], "give either `ned_m_s` or component tables, not both")),
+        (Some(_), true) => {
+            Err(cx.invalid(&["phase", key, "wind"], "give either `ned_m_s` or component tables, not both"))
+        }
         (Some(v), false) => {
             for c in v {
                 cx.check(&path("ned_m_s"), c, |x| x.abs() < 500.0, "is not a plausible wind (|w| < 500 m/s)")?;
@@ -897,7 +918,9 @@ fn per_engine<T: Clone>(cx: &Ctx, path: &[&str], v: &PerEngine<T>, n: usize) -> 
     match v {
         PerEngine::All(x) => Ok(vec![x.clone(); n]),
         PerEngine::Each(xs) if xs.len() == n => Ok(xs.clone()),
-        PerEngine::Each(xs) => Err(cx.invalid(path, format!("{} values given for a vehicle with {n} engines", xs.len()))),
+        PerEngine::Each(xs) => {
+            Err(cx.invalid(path, format!("{} values given for a vehicle with {n} engines", xs.len())))
+        }
     }
 }
 
@@ -936,13 +959,20 @@ fn resolve_steering(cx: &Ctx, key: &str, st: &SteeringInput) -> Result<(crate::s
     ];
     let law = match st.law.as_str() {
         "launch_vertical" => Steering::LaunchVertical,
-        "pitch_program" => Steering::PitchProgram { pitch_deg: q("pitch_deg", &st.pitch_deg, 0.0)?, yaw_deg: q("yaw_deg", &st.yaw_deg, 0.0)? },
+        "pitch_program" => Steering::PitchProgram {
+            pitch_deg: q("pitch_deg", &st.pitch_deg, 0.0)?,
+            yaw_deg: q("yaw_deg", &st.yaw_deg, 0.0)?,
+        },
         "zero_lift" => Steering::ZeroLift,
         "inertial_velocity" => Steering::InertialVelocity,
-        "local_horizontal" => Steering::LocalHorizontal { pitch_deg: q("pitch_deg", &st.pitch_deg, 0.0)?, az_deg: q("az_deg", &st.az_deg, 90.0)? },
+        "local_horizontal" => Steering::LocalHorizontal {
+            pitch_deg: q("pitch_deg", &st.pitch_deg, 0.0)?,
+            az_deg: q("az_deg", &st.az_deg, 90.0)?,
+        },
         "inertial_hold" => Steering::InertialHold,
         "body_rates" => {
-            let w = st.rates_deg_s.ok_or_else(|| cx.invalid(&path("law"), "body_rates needs `rates_deg_s = [p, q, r]`"))?;
+            let w =
+                st.rates_deg_s.ok_or_else(|| cx.invalid(&path("law"), "body_rates needs `rates_deg_s = [p, q, r]`"))?;
             for x in w {
                 cx.check(&path("rates_deg_s"), x, |v| v.abs() <= 360.0, "exceeds 360 deg/s")?;
             }
@@ -966,7 +996,10 @@ fn resolve_engines(cx: &Ctx, name: &str, v: &VehicleInput) -> Result<Vec<crate::
     for (i, e) in v.engines.iter().enumerate() {
         let idx = i.to_string();
         let path = ["vehicle", name, "engines", idx.as_str()];
-        let given = [e.thrust_vac_n.is_some(), e.isp_vac_s.is_some(), e.mass_flow_kg_s.is_some()].iter().filter(|x| **x).count();
+        let given = [e.thrust_vac_n.is_some(), e.isp_vac_s.is_some(), e.mass_flow_kg_s.is_some()]
+            .iter()
+            .filter(|x| **x)
+            .count();
         if given < 2 {
             return Err(cx.invalid(&path, format!("engine `{}` needs two of thrust_vac_n, isp_vac_s, mass_flow_kg_s to know its flow (it has {given})", e.name)));
         }
@@ -980,7 +1013,12 @@ fn resolve_engines(cx: &Ctx, name: &str, v: &VehicleInput) -> Result<Vec<crate::
             thrust_vac_n: opt(&e.thrust_vac_n)?,
             isp_vac_s: opt(&e.isp_vac_s)?,
             mass_flow_kg_s: opt(&e.mass_flow_kg_s)?,
-            exit_area_m2: cx.check(&path, e.exit_area_m2.unwrap_or(0.0), |x| x >= 0.0, "exit_area_m2 must not be negative")?,
+            exit_area_m2: cx.check(
+                &path,
+                e.exit_area_m2.unwrap_or(0.0),
+                |x| x >= 0.0,
+                "exit_area_m2 must not be negative",
+            )?,
             direction_body: nalgebra::Unit::new_normalize(dir),
             location_body_m: Vector3::from(e.location_body_m.unwrap_or([0.0; 3])),
         });
@@ -988,7 +1026,12 @@ fn resolve_engines(cx: &Ctx, name: &str, v: &VehicleInput) -> Result<Vec<crate::
     Ok(out)
 }
 
-fn resolve_guidance(cx: &Ctx, key: &str, g: &GuidanceInput, engines: usize) -> Result<Option<crate::phase::GuidanceConfig>, DeckError> {
+fn resolve_guidance(
+    cx: &Ctx,
+    key: &str,
+    g: &GuidanceInput,
+    engines: usize,
+) -> Result<Option<crate::phase::GuidanceConfig>, DeckError> {
     use crate::cosim::{Command, TimeoutPolicy};
     let path = |k: &'static str| ["phase", key, "guidance", k];
     if g.enabled == Some(false) {
@@ -1004,18 +1047,25 @@ fn resolve_guidance(cx: &Ctx, key: &str, g: &GuidanceInput, engines: usize) -> R
             let throttle = g.default_throttle.clone().unwrap_or_default();
             let engine_on = g.default_engines_on.clone().unwrap_or_default();
             let cmd = Command { throttle, engine_on, ..Command::hold(0) };
-            let cmd = cmd.validate(engines, |_| true).map_err(|e| cx.invalid(&path("default_throttle"), e.to_string()))?;
+            let cmd =
+                cmd.validate(engines, |_| true).map_err(|e| cx.invalid(&path("default_throttle"), e.to_string()))?;
             TimeoutPolicy::Default(cmd)
         }
         other => {
             let s = suggest(other, ["abort", "hold", "default"]);
             let hint = s.first().map(|s| format!("; did you mean `{s}`?")).unwrap_or_default();
-            return Err(cx.invalid(&path("on_timeout"), format!("unknown timeout policy `{other}` (abort, hold, default){hint}")));
+            return Err(cx.invalid(
+                &path("on_timeout"),
+                format!("unknown timeout policy `{other}` (abort, hold, default){hint}"),
+            ));
         }
     };
     let at_phase_start = g.at_phase_start.unwrap_or(true);
     if every_s.is_none() && !at_phase_start {
-        return Err(cx.invalid(&["phase", key, "guidance"], "guidance with neither `every_s` nor `at_phase_start` never interrupts"));
+        return Err(cx.invalid(
+            &["phase", key, "guidance"],
+            "guidance with neither `every_s` nor `at_phase_start` never interrupts",
+        ));
     }
     Ok(Some(crate::phase::GuidanceConfig { every_s, at_phase_start, timeout_s, policy, policy_name: name }))
 }
@@ -1041,7 +1091,13 @@ fn resolve_commands(cx: &Ctx, cmds: &[CommandInput]) -> Result<Vec<crate::cosim:
             (Some(true), None) => PhaseRequest::EndPhase,
             _ => PhaseRequest::None,
         };
-        let cmd = Command { sequence: c.sequence, attitude, throttle: c.throttle.clone(), engine_on: c.engines_on.clone(), phase_request };
+        let cmd = Command {
+            sequence: c.sequence,
+            attitude,
+            throttle: c.throttle.clone(),
+            engine_on: c.engines_on.clone(),
+            phase_request,
+        };
         // Engine counts and phase ids are checked when the command is applied, like a live one.
         let cmd = cmd.validate(usize::MAX, |_| true).map_err(|e| cx.invalid(&path, e.to_string()))?;
         out.push(cmd);

@@ -150,7 +150,12 @@ impl Forces {
 
     /// Third-body accelerations (with the indirect term) at `r_m`, integration frame, m/s².
     #[inline]
-    pub fn third_body_accel(&self, ctx: &RunContext, t_s: f64, r_m: &Vector3<f64>) -> Result<Vector3<f64>, EphemerisError> {
+    pub fn third_body_accel(
+        &self,
+        ctx: &RunContext,
+        t_s: f64,
+        r_m: &Vector3<f64>,
+    ) -> Result<Vector3<f64>, EphemerisError> {
         let mut a = Vector3::zeros();
         for tb in &self.third_bodies {
             let rb = ctx.geocentric_m(tb.body, t_s)?;
@@ -179,7 +184,8 @@ impl Forces {
         // The Earth's heliocentric velocity, for the Poynting–Robertson term only.
         let v_rel_sun = if srp.poynting_robertson {
             let dt = 60.0;
-            let v_earth = -(ctx.geocentric_m(Body::Sun, t_s + dt)? - ctx.geocentric_m(Body::Sun, t_s - dt)?) / (2.0 * dt);
+            let v_earth =
+                -(ctx.geocentric_m(Body::Sun, t_s + dt)? - ctx.geocentric_m(Body::Sun, t_s - dt)?) / (2.0 * dt);
             v_m_s + v_earth
         } else {
             *v_m_s
@@ -217,8 +223,10 @@ pub fn build_forces(cfg: &ForceConfig, body: &CentralBody) -> Result<Forces, Dyn
         atmosphere::model_by_name(&a.model)?
     };
     let t = &a.tables;
-    let any_table =
-        t.temperature_k.is_some() || t.pressure_pa.is_some() || t.density_kg_m3.is_some() || t.speed_of_sound_m_s.is_some();
+    let any_table = t.temperature_k.is_some()
+        || t.pressure_pa.is_some()
+        || t.density_kg_m3.is_some()
+        || t.speed_of_sound_m_s.is_some();
     let atmosphere: Box<dyn Atmosphere> = if any_table {
         let profiles = Profiles {
             temperature_k: opt_fn(&t.temperature_k)?,

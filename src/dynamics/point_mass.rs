@@ -252,7 +252,8 @@ impl<'a> PointMass3Dof<'a> {
         let airspeed = e.v_air_m_s.norm();
         let x_body = e.attitude * Vector3::x();
         // atan2 of |x × v| and x · v keeps full precision near zero (acos does not).
-        let alpha_rad = if airspeed > 0.0 { x_body.cross(&e.v_air_m_s).norm().atan2(x_body.dot(&e.v_air_m_s)) } else { 0.0 };
+        let alpha_rad =
+            if airspeed > 0.0 { x_body.cross(&e.v_air_m_s).norm().atan2(x_body.dot(&e.v_air_m_s)) } else { 0.0 };
         let sensed_inertial = (e.drag_m_s2 * mass + e.thrust_inertial_n) / mass;
         Sample {
             air: e.air,

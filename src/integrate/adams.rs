@@ -14,8 +14,8 @@
 use super::onestep::{RkKind, RkWork};
 use super::poly::lagrange_integrals;
 use super::{
-    all_finite, clip_step, eval, initial_step, variable_params, Aux, Core, Dense, IntegrateError,
-    OdeSystem, StepControl,
+    all_finite, clip_step, eval, initial_step, variable_params, Aux, Core, Dense, IntegrateError, OdeSystem,
+    StepControl,
 };
 
 /// History slots: 7 nodes let the step double by taking every other one.
@@ -90,12 +90,7 @@ impl AdamsWork {
     }
 
     /// Rebuild the history from the current point, going in direction `dir`.
-    fn restart<S: OdeSystem>(
-        &mut self,
-        core: &mut Core,
-        sys: &mut S,
-        dir: f64,
-    ) -> Result<(), IntegrateError> {
+    fn restart<S: OdeSystem>(&mut self, core: &mut Core, sys: &mut S, dir: f64) -> Result<(), IntegrateError> {
         if !core.f_valid {
             eval(sys, &mut core.stats, core.t, &core.y, &mut core.f);
             if !all_finite(&core.f) {
@@ -132,11 +127,7 @@ impl AdamsWork {
     fn halve(&mut self, core: &Core, h_min: f64) -> Result<(), IntegrateError> {
         let next = 0.5 * self.h_mag;
         if next < h_min {
-            return Err(IntegrateError::StepBelowMinimum {
-                step_s: next,
-                min_step_s: h_min,
-                t_s: core.t,
-            });
+            return Err(IntegrateError::StepBelowMinimum { step_s: next, min_step_s: h_min, t_s: core.t });
         }
         self.h_mag = next;
         Ok(())
@@ -171,11 +162,7 @@ impl AdamsWork {
                 self.last_starter = false;
                 return Ok(());
             }
-            let t_new = if theta_limit <= 1.0 + SNAP {
-                t_limit
-            } else {
-                t_head + self.h
-            };
+            let t_new = if theta_limit <= 1.0 + SNAP { t_limit } else { t_head + self.h };
             let h = self.h;
             for i in 0..self.n {
                 let p: f64 = (0..4).map(|m| AB4[m] * self.f_at(m)[i]).sum();
@@ -183,8 +170,7 @@ impl AdamsWork {
             }
             eval(sys, &mut core.stats, t_new, &self.yp, &mut self.fp);
             for i in 0..self.n {
-                let c =
-                    AM4[0] * self.fp[i] + (1..4).map(|m| AM4[m] * self.f_at(m - 1)[i]).sum::<f64>();
+                let c = AM4[0] * self.fp[i] + (1..4).map(|m| AM4[m] * self.f_at(m - 1)[i]).sum::<f64>();
                 self.yc[i] = self.y_head[i] + h * c;
             }
             eval(sys, &mut core.stats, t_new, &self.yc, &mut self.fc);
@@ -194,13 +180,7 @@ impl AdamsWork {
             let mut double = false;
             if let Some((tol, h_min, h_max)) = var {
                 let err = (0..self.n)
-                    .map(|i| {
-                        tol.ratio(
-                            MILNE * (self.yc[i] - self.yp[i]),
-                            self.y_head[i],
-                            self.yc[i],
-                        )
-                    })
+                    .map(|i| tol.ratio(MILNE * (self.yc[i] - self.yp[i]), self.y_head[i], self.yc[i]))
                     .fold(0.0, f64::max);
                 if err > 1.0 {
                     core.stats.rejected_steps += 1;
@@ -236,18 +216,7 @@ impl AdamsWork {
         let doubled = var.is_some();
         let (h, landed) = clip_step(core.t, t_limit, self.h_mag);
         let q = std::mem::take(&mut self.rk.q);
-        let err = self.rk.trial(
-            sys,
-            &mut core.stats,
-            core.t,
-            &core.y,
-            &core.f,
-            &q,
-            h,
-            var.map(|v| v.0),
-            doubled,
-            true,
-        );
+        let err = self.rk.trial(sys, &mut core.stats, core.t, &core.y, &core.f, &q, h, var.map(|v| v.0), doubled, true);
         self.rk.q = q;
         if !(err.is_finite() && all_finite(&self.rk.y1) && all_finite(&self.rk.f1)) {
             return Err(IntegrateError::NonFinite { t_s: core.t + h });
@@ -264,11 +233,7 @@ impl AdamsWork {
         self.rk.commit_carry();
         let y1 = std::mem::take(&mut self.rk.y1);
         let f1 = std::mem::take(&mut self.rk.f1);
-        let aux = if doubled {
-            Aux::Mid(core.t + 0.5 * h, &self.rk.ymid, &self.rk.fmid)
-        } else {
-            Aux::ShiftPrev
-        };
+        let aux = if doubled { Aux::Mid(core.t + 0.5 * h, &self.rk.ymid, &self.rk.fmid) } else { Aux::ShiftPrev };
         core.push_step(t_new, &y1, Some(&f1), aux, Dense::Hermite);
         if landed && (h.abs() - self.h_mag).abs() > SNAP * self.h_mag {
             // A shortened step breaks the spacing: start again from here next time.
@@ -287,8 +252,7 @@ impl AdamsWork {
         for (to, from) in [(1, 2), (2, 4), (3, 6)] {
             let (st, sf) = (self.slot(to), self.slot(from));
             self.t_hist[st] = self.t_hist[sf];
-            self.f_hist
-                .copy_within(sf * self.n..(sf + 1) * self.n, st * self.n);
+            self.f_hist.copy_within(sf * self.n..(sf + 1) * self.n, st * self.n);
         }
         self.count = 4;
         self.h *= 2.0;

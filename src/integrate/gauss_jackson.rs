@@ -23,8 +23,8 @@
 use super::onestep::{RkKind, RkWork};
 use super::poly::{lagrange_integrals, GjCoefficients};
 use super::{
-    all_finite, eval, initial_step, variable_params, Aux, Core, Dense, IntegrateError, Method,
-    OdeSystem, StepControl, Tol,
+    all_finite, eval, initial_step, variable_params, Aux, Core, Dense, IntegrateError, Method, OdeSystem, StepControl,
+    Tol,
 };
 
 /// Ring slots: 17 nodes allow doubling (every other one of them makes a 9-node window).
@@ -43,11 +43,7 @@ const SNAP: f64 = 1e-9;
 #[inline]
 fn comp_add(sum: f64, comp: f64, x: f64) -> (f64, f64) {
     let t = sum + x;
-    let c = if sum.abs() >= x.abs() {
-        (sum - t) + x
-    } else {
-        (x - t) + sum
-    };
+    let c = if sum.abs() >= x.abs() { (sum - t) + x } else { (x - t) + sum };
     (t, comp + c)
 }
 
@@ -216,9 +212,8 @@ impl GjWork {
                         self.startup(core, sys, dir)?;
                         continue;
                     }
-                    self.double_pending = err < 0.5 / 1024.0
-                        && self.head - self.first >= 16
-                        && 2.0 * self.h_mag <= h_max;
+                    self.double_pending =
+                        err < 0.5 / 1024.0 && self.head - self.first >= 16 && 2.0 * self.h_mag <= h_max;
                 } else if !converged {
                     return Err(self.not_converged(core.t, MAX_CORRECTOR_ITERATIONS));
                 }
@@ -236,34 +231,20 @@ impl GjWork {
     }
 
     fn not_converged(&self, t_s: f64, iterations: u32) -> IntegrateError {
-        IntegrateError::NotConverged {
-            method: Method::GaussJackson8,
-            t_s,
-            step_s: self.h_mag,
-            iterations,
-        }
+        IntegrateError::NotConverged { method: Method::GaussJackson8, t_s, step_s: self.h_mag, iterations }
     }
 
     fn halve(&mut self, core: &Core, h_min: f64) -> Result<(), IntegrateError> {
         let next = 0.5 * self.h_mag;
         if next < h_min {
-            return Err(IntegrateError::StepBelowMinimum {
-                step_s: next,
-                min_step_s: h_min,
-                t_s: core.t,
-            });
+            return Err(IntegrateError::StepBelowMinimum { step_s: next, min_step_s: h_min, t_s: core.t });
         }
         self.h_mag = next;
         Ok(())
     }
 
     /// Rebuild the window at the current point: nodes 0..9, reported up to 0.
-    fn startup<S: OdeSystem>(
-        &mut self,
-        core: &mut Core,
-        sys: &mut S,
-        dir: f64,
-    ) -> Result<(), IntegrateError> {
+    fn startup<S: OdeSystem>(&mut self, core: &mut Core, sys: &mut S, dir: f64) -> Result<(), IntegrateError> {
         let var = variable_params(&core.control);
         if !core.f_valid {
             eval(sys, &mut core.stats, core.t, &core.y, &mut core.f);
@@ -293,25 +274,11 @@ impl GjWork {
                 let mut y = y;
                 y.copy_from_slice(self.y_of(k - 1));
                 let q = std::mem::take(&mut self.rk.q);
-                self.rk.trial(
-                    sys,
-                    &mut core.stats,
-                    t,
-                    &y,
-                    &self.dydt,
-                    &q,
-                    h,
-                    None,
-                    false,
-                    true,
-                );
+                self.rk.trial(sys, &mut core.stats, t, &y, &self.dydt, &q, h, None, false, true);
                 self.rk.q = q;
                 self.ytmp = y;
                 self.rk.commit_carry();
-                let (y1, f1) = (
-                    std::mem::take(&mut self.rk.y1),
-                    std::mem::take(&mut self.rk.f1),
-                );
+                let (y1, f1) = (std::mem::take(&mut self.rk.y1), std::mem::take(&mut self.rk.f1));
                 if !all_finite(&y1) || !all_finite(&f1) {
                     return Err(IntegrateError::NonFinite { t_s: t + h });
                 }
@@ -322,22 +289,15 @@ impl GjWork {
             self.head = 8;
             let iterations = self.iterate(core, sys)?;
             let converged = iterations.is_some();
-            let (err, pc_ok) = if converged {
-                self.pc_step(core, sys, t0 + 9.0 * h, var.map(|v| v.0))?
-            } else {
-                (0.0, false)
-            };
+            let (err, pc_ok) =
+                if converged { self.pc_step(core, sys, t0 + 9.0 * h, var.map(|v| v.0))? } else { (0.0, false) };
             match var {
                 Some((_, h_min, _)) if !converged || !pc_ok || err > 1.0 => {
                     core.stats.rejected_steps += 1;
                     self.halve(core, h_min)?;
                 }
                 None if !converged || !pc_ok => {
-                    let it = if converged {
-                        MAX_CORRECTOR_ITERATIONS
-                    } else {
-                        MAX_STARTUP_ITERATIONS
-                    };
+                    let it = if converged { MAX_CORRECTOR_ITERATIONS } else { MAX_STARTUP_ITERATIONS };
                     return Err(self.not_converged(t0, it));
                 }
                 _ => {
@@ -351,11 +311,7 @@ impl GjWork {
 
     /// The start-up iteration over nodes 1..8 of the window 0..8; returns the iteration count,
     /// or `None` when it does not converge. Leaves the sums at node 8.
-    fn iterate<S: OdeSystem>(
-        &mut self,
-        core: &mut Core,
-        sys: &mut S,
-    ) -> Result<Option<u32>, IntegrateError> {
+    fn iterate<S: OdeSystem>(&mut self, core: &mut Core, sys: &mut S) -> Result<Option<u32>, IntegrateError> {
         let (half, h) = (self.half, self.h);
         let h2 = h * h;
         let mut prev_change = f64::INFINITY;
@@ -390,13 +346,7 @@ impl GjWork {
             for k in 1..=8 {
                 let t = self.node_t[k % SLOTS];
                 let s = (k % SLOTS) * self.n;
-                eval(
-                    sys,
-                    &mut core.stats,
-                    t,
-                    &self.node_y[s..s + self.n],
-                    &mut self.dydt,
-                );
+                eval(sys, &mut core.stats, t, &self.node_y[s..s + self.n], &mut self.dydt);
                 if !all_finite(&self.dydt) {
                     return Err(IntegrateError::NonFinite { t_s: t });
                 }
@@ -448,11 +398,7 @@ impl GjWork {
         let off = self.offsets(wp);
         for i in 0..half {
             let a_n = self.node_a[off[8] + i];
-            let (s2, c2) = comp_add(
-                self.s2[i],
-                self.s2c[i],
-                self.s1[i] + self.s1c[i] + 0.5 * a_n,
-            );
+            let (s2, c2) = comp_add(self.s2[i], self.s2c[i], self.s1[i] + self.s1c[i] + 0.5 * a_n);
             self.s2n[i] = s2;
             self.s2cn[i] = c2;
             let (sa, sb) = self.sums(9, &off, i);
@@ -492,9 +438,7 @@ impl GjWork {
             let mut next: f64 = 0.0;
             for i in 0..half {
                 let da = self.dydt[half + i] - self.a_new[i];
-                next = next
-                    .max((h2 * a88 * da).abs() / ps)
-                    .max((h * b88 * da).abs() / vs);
+                next = next.max((h2 * a88 * da).abs() / ps).max((h * b88 * da).abs() / vs);
                 self.a_new[i] = self.dydt[half + i];
             }
             // Converged, or stalled on round-off well below any truncation error.
@@ -514,11 +458,8 @@ impl GjWork {
                 (0..half)
                     .map(|i| {
                         let er = tol.ratio(mr * (self.yc[i] - self.yp[i]), yn[i], self.yc[i]);
-                        let ev = tol.ratio(
-                            mv * (self.yc[half + i] - self.yp[half + i]),
-                            yn[half + i],
-                            self.yc[half + i],
-                        );
+                        let ev =
+                            tol.ratio(mv * (self.yc[half + i] - self.yp[half + i]), yn[half + i], self.yc[half + i]);
                         er.max(ev)
                     })
                     .fold(0.0, f64::max)
@@ -534,10 +475,7 @@ impl GjWork {
         }
         std::mem::swap(&mut self.s2, &mut self.s2n);
         std::mem::swap(&mut self.s2c, &mut self.s2cn);
-        let (yc, an) = (
-            std::mem::take(&mut self.yc),
-            std::mem::take(&mut self.a_new),
-        );
+        let (yc, an) = (std::mem::take(&mut self.yc), std::mem::take(&mut self.a_new));
         self.store(nn + 1, t_new, &yc, &an);
         (self.yc, self.a_new) = (yc, an);
         self.head = nn + 1;
@@ -592,11 +530,7 @@ impl GjWork {
                 let a = self.node_a[off[m] + i];
                 (s1 + w1[m] * a, s2 + w2[m] * a)
             });
-            *o = if c < half {
-                yb[i] + h * theta * yb[half + i] + h * h * s2
-            } else {
-                yb[half + i] + h * s1
-            };
+            *o = if c < half { yb[i] + h * theta * yb[half + i] + h * h * s2 } else { yb[half + i] + h * s1 };
         }
     }
 

@@ -142,18 +142,10 @@ enum Aux<'a> {
 
 impl Core {
     /// Accept a step to `t_new`; `f_new` is `f(t_new, y_new)` when known.
-    fn push_step(
-        &mut self,
-        t_new: f64,
-        y_new: &[f64],
-        f_new: Option<&[f64]>,
-        aux: Aux<'_>,
-        dense: Dense,
-    ) {
+    fn push_step(&mut self, t_new: f64, y_new: &[f64], f_new: Option<&[f64]>, aux: Aux<'_>, dense: Dense) {
         match aux {
             Aux::ShiftPrev => {
-                self.aux_valid =
-                    self.steps_since_start > 0 && self.f_prev_valid && self.t_prev != self.t;
+                self.aux_valid = self.steps_since_start > 0 && self.f_prev_valid && self.t_prev != self.t;
                 if self.aux_valid {
                     self.t_aux = self.t_prev;
                     std::mem::swap(&mut self.y_aux, &mut self.y_prev);
@@ -307,14 +299,8 @@ impl Integrator {
         let engine = match method {
             Method::ImprovedEuler => Engine::OneStep(Box::new(RkWork::new(RkKind::Heun, dim))),
             Method::RungeKuttaGill => Engine::OneStep(Box::new(RkWork::new(RkKind::Gill, dim))),
-            Method::Rkf78 => Engine::OneStep(Box::new(RkWork::new(
-                RkKind::Embedded(&tableau::RKF78),
-                dim,
-            ))),
-            Method::DormandPrince54 => Engine::OneStep(Box::new(RkWork::new(
-                RkKind::Embedded(&tableau::DOPRI54),
-                dim,
-            ))),
+            Method::Rkf78 => Engine::OneStep(Box::new(RkWork::new(RkKind::Embedded(&tableau::RKF78), dim))),
+            Method::DormandPrince54 => Engine::OneStep(Box::new(RkWork::new(RkKind::Embedded(&tableau::DOPRI54), dim))),
             Method::AdamsMoulton4 => Engine::Adams(Box::new(AdamsWork::new(dim))),
             Method::GaussJackson8 => Engine::GaussJackson(Box::new(GjWork::new(dim))),
         };
@@ -323,18 +309,10 @@ impl Integrator {
 
     /// (Re)start at `(t0, y0)`: evaluates `f(t0, y0)`, forgets the multistep history (rebuilt
     /// by the next `step`), and resets a variable step to `initial_step_s`.
-    pub fn start<S: OdeSystem>(
-        &mut self,
-        sys: &mut S,
-        t0: f64,
-        y0: &[f64],
-    ) -> Result<(), IntegrateError> {
+    pub fn start<S: OdeSystem>(&mut self, sys: &mut S, t0: f64, y0: &[f64]) -> Result<(), IntegrateError> {
         let c = &mut self.core;
         if y0.len() != c.dim {
-            return Err(IntegrateError::DimensionMismatch {
-                expected: c.dim,
-                got: y0.len(),
-            });
+            return Err(IntegrateError::DimensionMismatch { expected: c.dim, got: y0.len() });
         }
         if !t0.is_finite() {
             return Err(IntegrateError::InvalidTime { t_s: t0 });
@@ -371,11 +349,7 @@ impl Integrator {
     /// Take one accepted step towards `t_limit` (either side of `t()`), never past it: the step
     /// that would pass it is shortened to land on it exactly. Returns at once, with
     /// `ReachedLimit` and no step, when `t() == t_limit`.
-    pub fn step<S: OdeSystem>(
-        &mut self,
-        sys: &mut S,
-        t_limit: f64,
-    ) -> Result<StepOutcome, IntegrateError> {
+    pub fn step<S: OdeSystem>(&mut self, sys: &mut S, t_limit: f64) -> Result<StepOutcome, IntegrateError> {
         if !self.core.started {
             return Err(IntegrateError::NotStarted);
         }
@@ -390,11 +364,7 @@ impl Integrator {
             Engine::Adams(w) => w.step(&mut self.core, sys, t_limit)?,
             Engine::GaussJackson(w) => w.step(&mut self.core, sys, t_limit)?,
         }
-        Ok(if self.core.t == t_limit {
-            StepOutcome::ReachedLimit
-        } else {
-            StepOutcome::Stepped
-        })
+        Ok(if self.core.t == t_limit { StepOutcome::ReachedLimit } else { StepOutcome::Stepped })
     }
 
     /// Time of the current (last accepted) point, s.
@@ -461,12 +431,7 @@ impl Integrator {
     /// anything: one-step methods re-take the step from `(t_prev, y_prev)` with the shorter
     /// length (exactly what [`Integrator::truncate_last_step`] would give); multistep methods
     /// evaluate their polynomial.
-    pub fn state_at<S: OdeSystem>(
-        &mut self,
-        sys: &mut S,
-        t: f64,
-        out: &mut [f64],
-    ) -> Result<(), IntegrateError> {
+    pub fn state_at<S: OdeSystem>(&mut self, sys: &mut S, t: f64, out: &mut [f64]) -> Result<(), IntegrateError> {
         self.check_in_last_step(t, out.len())?;
         match &mut self.engine {
             Engine::OneStep(w) => w.redo(&mut self.core, sys, t, out),
@@ -481,11 +446,7 @@ impl Integrator {
     /// Make the last step end at `t_new_end` in `[t_prev, t]`: one-step methods re-take it from
     /// `(t_prev, y_prev)` with the shorter length (exact, not interpolated); multistep methods
     /// take their polynomial's value and restart at the next `step`.
-    pub fn truncate_last_step<S: OdeSystem>(
-        &mut self,
-        sys: &mut S,
-        t_new_end: f64,
-    ) -> Result<(), IntegrateError> {
+    pub fn truncate_last_step<S: OdeSystem>(&mut self, sys: &mut S, t_new_end: f64) -> Result<(), IntegrateError> {
         self.check_in_last_step(t_new_end, self.core.dim)?;
         if t_new_end == self.core.t {
             return Ok(());
@@ -506,22 +467,11 @@ impl Integrator {
             return Err(IntegrateError::NotStarted);
         }
         if len != c.dim {
-            return Err(IntegrateError::DimensionMismatch {
-                expected: c.dim,
-                got: len,
-            });
+            return Err(IntegrateError::DimensionMismatch { expected: c.dim, got: len });
         }
-        let (lo, hi) = if c.t_prev <= c.t {
-            (c.t_prev, c.t)
-        } else {
-            (c.t, c.t_prev)
-        };
+        let (lo, hi) = if c.t_prev <= c.t { (c.t_prev, c.t) } else { (c.t, c.t_prev) };
         if !(t >= lo && t <= hi) {
-            return Err(IntegrateError::OutsideLastStep {
-                t_s: t,
-                t_prev_s: c.t_prev,
-                t_end_s: c.t,
-            });
+            return Err(IntegrateError::OutsideLastStep { t_s: t, t_prev_s: c.t_prev, t_end_s: c.t });
         }
         Ok(())
     }
@@ -535,24 +485,14 @@ fn validate(method: Method, control: StepControl, dim: usize) -> Result<(), Inte
                 return Err(IntegrateError::InvalidStep { step_s });
             }
         }
-        StepControl::Variable {
-            initial_step_s,
-            min_step_s,
-            max_step_s,
-            rel_tol,
-            abs_tol,
-        } => {
+        StepControl::Variable { initial_step_s, min_step_s, max_step_s, rel_tol, abs_tol } => {
             for s in [initial_step_s, min_step_s, max_step_s] {
                 if !pos(s) {
                     return Err(IntegrateError::InvalidStep { step_s: s });
                 }
             }
             if !(min_step_s <= initial_step_s && initial_step_s <= max_step_s) {
-                return Err(IntegrateError::InvalidStepBounds {
-                    initial_step_s,
-                    min_step_s,
-                    max_step_s,
-                });
+                return Err(IntegrateError::InvalidStepBounds { initial_step_s, min_step_s, max_step_s });
             }
             if !pos(rel_tol) || !pos(abs_tol) {
                 return Err(IntegrateError::InvalidTolerance { rel_tol, abs_tol });
@@ -560,11 +500,7 @@ fn validate(method: Method, control: StepControl, dim: usize) -> Result<(), Inte
         }
     }
     if dim == 0 {
-        return Err(IntegrateError::InvalidDimension {
-            method,
-            dim,
-            reason: "the state is empty",
-        });
+        return Err(IntegrateError::InvalidDimension { method, dim, reason: "the state is empty" });
     }
     if method == Method::GaussJackson8 && !dim.is_multiple_of(2) {
         return Err(IntegrateError::InvalidDimension {
@@ -603,20 +539,9 @@ fn controller_factor(err: f64, k: u32, after_reject: bool) -> f64 {
 fn variable_params(control: &StepControl) -> Option<(Tol, f64, f64)> {
     match *control {
         StepControl::Fixed { .. } => None,
-        StepControl::Variable {
-            min_step_s,
-            max_step_s,
-            rel_tol,
-            abs_tol,
-            ..
-        } => Some((
-            Tol {
-                rel: rel_tol,
-                abs: abs_tol,
-            },
-            min_step_s,
-            max_step_s,
-        )),
+        StepControl::Variable { min_step_s, max_step_s, rel_tol, abs_tol, .. } => {
+            Some((Tol { rel: rel_tol, abs: abs_tol }, min_step_s, max_step_s))
+        }
     }
 }
 

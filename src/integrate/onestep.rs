@@ -3,8 +3,8 @@
 
 use super::tableau::{Tableau, GILL_A, GILL_B, GILL_C, GILL_NODES};
 use super::{
-    all_finite, clip_step, controller_factor, eval, initial_step, variable_params, Aux, Core,
-    Dense, IntegrateError, OdeSystem, Stats, StepControl, Tol,
+    all_finite, clip_step, controller_factor, eval, initial_step, variable_params, Aux, Core, Dense, IntegrateError,
+    OdeSystem, Stats, StepControl, Tol,
 };
 
 /// Which one-step method.
@@ -125,24 +125,10 @@ impl RkWork {
         self.q1.copy_from_slice(q);
         match self.kind {
             RkKind::Embedded(tab) => {
-                let err = erk(
-                    sys,
-                    st,
-                    tab,
-                    t,
-                    y,
-                    f,
-                    h,
-                    &mut self.k,
-                    &mut self.ytmp,
-                    &mut self.y1,
-                    tol,
-                    need_f,
-                );
+                let err = erk(sys, st, tab, t, y, f, h, &mut self.k, &mut self.ytmp, &mut self.y1, tol, need_f);
                 if need_f {
                     if tab.fsal {
-                        self.f1
-                            .copy_from_slice(&self.k[(tab.stages - 1) * self.n..]);
+                        self.f1.copy_from_slice(&self.k[(tab.stages - 1) * self.n..]);
                     } else {
                         eval(sys, st, t + h, &self.y1, &mut self.f1);
                     }
@@ -154,44 +140,11 @@ impl RkWork {
                 let tm = t + hh;
                 if tol.is_some() {
                     self.qtmp.copy_from_slice(q);
-                    basic(
-                        self.kind,
-                        sys,
-                        st,
-                        t,
-                        y,
-                        f,
-                        h,
-                        &mut self.qtmp,
-                        &mut self.k,
-                        &mut self.yfull,
-                    );
+                    basic(self.kind, sys, st, t, y, f, h, &mut self.qtmp, &mut self.k, &mut self.yfull);
                 }
-                basic(
-                    self.kind,
-                    sys,
-                    st,
-                    t,
-                    y,
-                    f,
-                    hh,
-                    &mut self.q1,
-                    &mut self.k,
-                    &mut self.ymid,
-                );
+                basic(self.kind, sys, st, t, y, f, hh, &mut self.q1, &mut self.k, &mut self.ymid);
                 eval(sys, st, tm, &self.ymid, &mut self.fmid);
-                basic(
-                    self.kind,
-                    sys,
-                    st,
-                    tm,
-                    &self.ymid,
-                    &self.fmid,
-                    hh,
-                    &mut self.q1,
-                    &mut self.k,
-                    &mut self.y1,
-                );
+                basic(self.kind, sys, st, tm, &self.ymid, &self.fmid, hh, &mut self.q1, &mut self.k, &mut self.y1);
                 if need_f {
                     eval(sys, st, t + h, &self.y1, &mut self.f1);
                 }
@@ -200,27 +153,14 @@ impl RkWork {
                     Some(tol) => {
                         let scale = 1.0 / (f64::from(1u32 << self.kind.order()) - 1.0);
                         (0..self.n)
-                            .map(|i| {
-                                tol.ratio((self.y1[i] - self.yfull[i]) * scale, y[i], self.y1[i])
-                            })
+                            .map(|i| tol.ratio((self.y1[i] - self.yfull[i]) * scale, y[i], self.y1[i]))
                             .fold(0.0, f64::max)
                     }
                     None => 0.0,
                 }
             }
             RkKind::Heun | RkKind::Gill => {
-                basic(
-                    self.kind,
-                    sys,
-                    st,
-                    t,
-                    y,
-                    f,
-                    h,
-                    &mut self.q1,
-                    &mut self.k,
-                    &mut self.y1,
-                );
+                basic(self.kind, sys, st, t, y, f, h, &mut self.q1, &mut self.k, &mut self.y1);
                 if need_f {
                     eval(sys, st, t + h, &self.y1, &mut self.f1);
                 }
@@ -248,18 +188,8 @@ impl RkWork {
         loop {
             let (h, landed) = clip_step(core.t, t_limit, self.h_mag);
             let q = std::mem::take(&mut self.q);
-            let err = self.trial(
-                sys,
-                &mut core.stats,
-                core.t,
-                &core.y,
-                &core.f,
-                &q,
-                h,
-                var.map(|v| v.0),
-                doubled,
-                true,
-            );
+            let err =
+                self.trial(sys, &mut core.stats, core.t, &core.y, &core.f, &q, h, var.map(|v| v.0), doubled, true);
             self.q = q;
             if !(err.is_finite() && all_finite(&self.y1) && all_finite(&self.f1)) {
                 return Err(IntegrateError::NonFinite { t_s: core.t + h });
@@ -269,11 +199,7 @@ impl RkWork {
                     core.stats.rejected_steps += 1;
                     let next = h.abs() * controller_factor(err, self.kind.err_k(), true);
                     if h.abs() <= h_min {
-                        return Err(IntegrateError::StepBelowMinimum {
-                            step_s: next,
-                            min_step_s: h_min,
-                            t_s: core.t,
-                        });
+                        return Err(IntegrateError::StepBelowMinimum { step_s: next, min_step_s: h_min, t_s: core.t });
                     }
                     self.h_mag = next.max(h_min);
                     rejected = true;
@@ -288,11 +214,7 @@ impl RkWork {
             }
             let t_new = if landed { t_limit } else { core.t + h };
             self.commit_carry();
-            let aux = if doubled {
-                Aux::Mid(core.t + 0.5 * h, &self.ymid, &self.fmid)
-            } else {
-                Aux::ShiftPrev
-            };
+            let aux = if doubled { Aux::Mid(core.t + 0.5 * h, &self.ymid, &self.fmid) } else { Aux::ShiftPrev };
             core.push_step(t_new, &self.y1, Some(&self.f1), aux, Dense::Hermite);
             return Ok(());
         }
@@ -310,18 +232,7 @@ impl RkWork {
         let doubled = variable_params(&core.control).is_some() && self.kind.doubles();
         let h = t - core.t_prev;
         let q = std::mem::take(&mut self.q_prev);
-        self.trial(
-            sys,
-            &mut core.stats,
-            core.t_prev,
-            &core.y_prev,
-            &core.f_prev,
-            &q,
-            h,
-            None,
-            doubled,
-            need_f,
-        );
+        self.trial(sys, &mut core.stats, core.t_prev, &core.y_prev, &core.f_prev, &q, h, None, doubled, need_f);
         self.q_prev = q;
         if !all_finite(&self.y1) || (need_f && !all_finite(&self.f1)) {
             return Err(IntegrateError::NonFinite { t_s: t });
@@ -366,11 +277,7 @@ impl RkWork {
         }
         let doubled = self.retake(core, sys, t_new, true)?;
         std::mem::swap(&mut self.q, &mut self.q1);
-        let mid = if doubled {
-            Some((0.5 * (core.t_prev + t_new), &self.ymid[..], &self.fmid[..]))
-        } else {
-            None
-        };
+        let mid = if doubled { Some((0.5 * (core.t_prev + t_new), &self.ymid[..], &self.fmid[..])) } else { None };
         core.replace_last(t_new, &self.y1, Some(&self.f1), mid, core.dense);
         Ok(())
     }
@@ -446,11 +353,7 @@ fn erk<S: OdeSystem>(
 ) -> f64 {
     let n = y.len();
     k[..n].copy_from_slice(f);
-    let stages = if tol.is_some() || tab.fsal {
-        tab.stages
-    } else {
-        tab.stages_fixed
-    };
+    let stages = if tol.is_some() || tab.fsal { tab.stages } else { tab.stages_fixed };
     for s in 1..stages {
         // `out` serves as the accumulator of Σ a_sj k_j until the solution is formed.
         combine(tab.a[s], k, out);

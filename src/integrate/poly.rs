@@ -21,11 +21,7 @@ pub(super) fn hermite3(ts: &[f64; 3], ys: [f64; 3], fs: [f64; 3], s: f64) -> f64
     let mut q = [ys[0], ys[0], ys[1], ys[1], ys[2], ys[2]];
     // First order: slopes at doubled nodes, ordinary differences between nodes.
     for j in (1..6).rev() {
-        q[j] = if j % 2 == 1 {
-            fs[j / 2]
-        } else {
-            (q[j] - q[j - 1]) / (z[j] - z[j - 1])
-        };
+        q[j] = if j % 2 == 1 { fs[j / 2] } else { (q[j] - q[j - 1]) / (z[j] - z[j - 1]) };
     }
     for k in 2..6 {
         for j in (k..6).rev() {
@@ -43,12 +39,7 @@ pub(super) fn hermite3(ts: &[f64; 3], ys: [f64; 3], fs: [f64; 3], s: f64) -> f64
 /// base point): `w1[m] = ∫₀^θ L_m(u) du` and `w2[m] = ∫₀^θ (θ − u) L_m(u) du`, so that
 /// `y(θ) = y(0) + h Σ w1 f` and `q(θ) = q(0) + hθ q̇(0) + h² Σ w2 a` for the interpolated
 /// derivative data.
-pub(super) fn lagrange_integrals<const N: usize>(
-    nodes: &[f64; N],
-    theta: f64,
-    w1: &mut [f64; N],
-    w2: &mut [f64; N],
-) {
+pub(super) fn lagrange_integrals<const N: usize>(nodes: &[f64; N], theta: f64, w1: &mut [f64; N], w2: &mut [f64; N]) {
     for m in 0..N {
         let mut c = [0.0; N];
         c[0] = 1.0;
@@ -96,17 +87,11 @@ impl Ratio {
     pub(super) fn new(num: i128, den: i128) -> Ratio {
         let g = gcd(num, den).max(1);
         let s = if den < 0 { -1 } else { 1 };
-        Ratio {
-            num: s * num / g,
-            den: s * den / g,
-        }
+        Ratio { num: s * num / g, den: s * den / g }
     }
     pub(super) fn add(self, o: Ratio) -> Ratio {
         let g = gcd(self.den, o.den).max(1);
-        Ratio::new(
-            self.num * (o.den / g) + o.num * (self.den / g),
-            self.den / g * o.den,
-        )
+        Ratio::new(self.num * (o.den / g) + o.num * (self.den / g), self.den / g * o.den)
     }
     fn mul(self, o: Ratio) -> Ratio {
         Ratio::new(self.num * o.num, self.den * o.den)
@@ -144,21 +129,9 @@ fn deriv_at(c: &[i128], d: usize, x: i128) -> i128 {
 
 /// `γ_k = B_{2k}/(2k)!` (k = 1..5): the Euler–Maclaurin coefficients of the trapezoidal sum,
 /// `½ coth(D/2) − 1/D = Σ γ_k D^(2k−1)`. Bernoulli numbers B2..B10 = 1/6, −1/30, 1/42, −1/30, 5/66.
-const GAMMA: [(i128, i128); 5] = [
-    (1, 12),
-    (-1, 720),
-    (1, 30_240),
-    (-1, 1_209_600),
-    (1, 47_900_160),
-];
+const GAMMA: [(i128, i128); 5] = [(1, 12), (-1, 720), (1, 30_240), (-1, 1_209_600), (1, 47_900_160)];
 /// `α_k = (2k−1) B_{2k}/(2k)!` (k = 1..5): `1/D² − 1/(4 sinh²(D/2)) = Σ α_k D^(2k−2)`.
-const ALPHA: [(i128, i128); 5] = [
-    (1, 12),
-    (-1, 240),
-    (1, 6_048),
-    (-1, 172_800),
-    (1, 5_322_240),
-];
+const ALPHA: [(i128, i128); 5] = [(1, 12), (-1, 240), (1, 6_048), (-1, 172_800), (1, 5_322_240)];
 
 /// Gauss–Jackson 8th-order ordinate coefficients in the summed form of Berry & Healy
 /// (J. Astronaut. Sci. 52(3), 2004, eqs. for the "mid-corrector"/ordinate form, Tables 5–6):
@@ -242,11 +215,6 @@ impl GjCoefficients {
         let [(cr, cv), (pr, pv)] = gj_error_constants();
         // Milne's device: corrector error = C_c / (C_p − C_c) · (corrected − predicted).
         let milne = |c: Ratio, p: Ratio| (c.to_f64() / (p.to_f64() - c.to_f64())).abs();
-        GjCoefficients {
-            a,
-            b,
-            milne_r: milne(cr, pr),
-            milne_v: milne(cv, pv),
-        }
+        GjCoefficients { a, b, milne_r: milne(cr, pr), milne_v: milne(cv, pv) }
     }
 }

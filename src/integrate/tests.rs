@@ -69,50 +69,26 @@ pub(super) struct Orbit {
 impl Orbit {
     /// Normalised test orbit: μ = 1, a = 1, e = 0.3, period 2π.
     pub fn unit(e: f64) -> Orbit {
-        Orbit {
-            mu: 1.0,
-            a: 1.0,
-            e,
-            inc: 0.5,
-            raan: 0.3,
-            argp: 1.1,
-            m0: 0.2,
-        }
+        Orbit { mu: 1.0, a: 1.0, e, inc: 0.5, raan: 0.3, argp: 1.1, m0: 0.2 }
     }
 
     /// A LEO: a = 7000 km, e = 0.01, i = 51.6°, Earth μ (EGM96 3.986004418e14 m³/s²).
     pub fn leo() -> Orbit {
-        Orbit {
-            mu: 3.986004418e14,
-            a: 7.0e6,
-            e: 0.01,
-            inc: 51.6f64.to_radians(),
-            raan: 0.4,
-            argp: 0.7,
-            m0: 0.1,
-        }
+        Orbit { mu: 3.986004418e14, a: 7.0e6, e: 0.01, inc: 51.6f64.to_radians(), raan: 0.4, argp: 0.7, m0: 0.1 }
     }
 
     /// The orbit through `(r, v)` at time `t0` (elliptic, not equatorial).
     pub fn through(mu: f64, y: &[f64], t0: f64) -> Orbit {
         let (r, v) = ([y[0], y[1], y[2]], [y[3], y[4], y[5]]);
         let cross = |a: [f64; 3], b: [f64; 3]| {
-            [
-                a[1] * b[2] - a[2] * b[1],
-                a[2] * b[0] - a[0] * b[2],
-                a[0] * b[1] - a[1] * b[0],
-            ]
+            [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
         };
         let dot = |a: [f64; 3], b: [f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
         let rn = dot(r, r).sqrt();
         let h = cross(r, v);
         let hn = dot(h, h).sqrt();
         let vxh = cross(v, h);
-        let ev = [
-            vxh[0] / mu - r[0] / rn,
-            vxh[1] / mu - r[1] / rn,
-            vxh[2] / mu - r[2] / rn,
-        ];
+        let ev = [vxh[0] / mu - r[0] / rn, vxh[1] / mu - r[1] / rn, vxh[2] / mu - r[2] / rn];
         let e = dot(ev, ev).sqrt();
         let a = 1.0 / (2.0 / rn - dot(v, v) / mu);
         let inc = (h[2] / hn).acos();
@@ -123,15 +99,7 @@ impl Orbit {
         let ecc_anom = (dot(r, v) / (mu * a).sqrt()).atan2(1.0 - rn / a);
         let n = (mu / a.powi(3)).sqrt();
         let m = ecc_anom - e * ecc_anom.sin();
-        Orbit {
-            mu,
-            a,
-            e,
-            inc,
-            raan,
-            argp,
-            m0: m - n * t0,
-        }
+        Orbit { mu, a, e, inc, raan, argp, m0: m - n * t0 }
     }
 
     pub fn period(&self) -> f64 {
@@ -172,19 +140,8 @@ pub(super) fn fixed(step_s: f64) -> StepControl {
     StepControl::Fixed { step_s }
 }
 
-pub(super) fn variable(
-    rel_tol: f64,
-    abs_tol: f64,
-    initial_step_s: f64,
-    max_step_s: f64,
-) -> StepControl {
-    StepControl::Variable {
-        initial_step_s,
-        min_step_s: 1e-9 * initial_step_s,
-        max_step_s,
-        rel_tol,
-        abs_tol,
-    }
+pub(super) fn variable(rel_tol: f64, abs_tol: f64, initial_step_s: f64, max_step_s: f64) -> StepControl {
+    StepControl::Variable { initial_step_s, min_step_s: 1e-9 * initial_step_s, max_step_s, rel_tol, abs_tol }
 }
 
 /// Integrate from `(t0, y0)` to `t1`.
@@ -209,16 +166,10 @@ pub(super) fn run<S: OdeSystem>(
 
 /// Numbers in scientific notation, for failure messages.
 pub(super) fn sci(v: &[f64]) -> String {
-    v.iter()
-        .map(|x| format!("{x:.3e}"))
-        .collect::<Vec<_>>()
-        .join(", ")
+    v.iter().map(|x| format!("{x:.3e}")).collect::<Vec<_>>().join(", ")
 }
 
 /// Max-norm difference.
 pub(super) fn max_diff(a: &[f64], b: &[f64]) -> f64 {
-    a.iter()
-        .zip(b)
-        .map(|(x, y)| (x - y).abs())
-        .fold(0.0, f64::max)
+    a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
 }

@@ -152,9 +152,7 @@ pub enum IntegrateError {
         max_step_s: f64,
     },
     /// Tolerances that are not positive and finite.
-    #[error(
-        "tolerances must be positive and finite: rel_tol = {rel_tol:e}, abs_tol = {abs_tol:e}"
-    )]
+    #[error("tolerances must be positive and finite: rel_tol = {rel_tol:e}, abs_tol = {abs_tol:e}")]
     InvalidTolerance {
         /// Relative tolerance.
         rel_tol: f64,

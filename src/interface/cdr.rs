@@ -13,12 +13,8 @@ pub const CDR_LE_HEADER: [u8; 4] = [0x00, 0x01, 0x00, 0x00];
 pub fn encode_cdr_into<T: RosMessage>(msg: &T, out: &mut Vec<u8>) -> Result<(), InterfaceError> {
     out.clear();
     out.extend_from_slice(&CDR_LE_HEADER);
-    cdr_encoding::to_writer::<T, LittleEndian, _>(&mut *out, msg).map_err(|source| {
-        InterfaceError::Encode {
-            type_name: T::SCHEMA.name,
-            source,
-        }
-    })
+    cdr_encoding::to_writer::<T, LittleEndian, _>(&mut *out, msg)
+        .map_err(|source| InterfaceError::Encode { type_name: T::SCHEMA.name, source })
 }
 
 /// The CDR payload of `msg` (header + body) in a new buffer.
@@ -40,11 +36,9 @@ pub fn decode_cdr<T: RosMessage>(payload: &[u8]) -> Result<T, InterfaceError> {
         (0x00, 0x00) => cdr_encoding::from_bytes::<T, BigEndian>(body),
         (a, b) => return Err(InterfaceError::UnsupportedEncapsulation(a, b)),
     };
-    decoded
-        .map(|(msg, _consumed)| msg)
-        .map_err(|source| InterfaceError::Decode {
-            type_name: T::SCHEMA.name,
-            len: payload.len(),
-            source,
-        })
+    decoded.map(|(msg, _consumed)| msg).map_err(|source| InterfaceError::Decode {
+        type_name: T::SCHEMA.name,
+        len: payload.len(),
+        source,
+    })
 }

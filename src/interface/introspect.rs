@@ -108,17 +108,11 @@ impl ser::Serializer for TypeNamer {
     }
 
     fn serialize_seq(self, _len: Option<usize>) -> R<SeqNamer> {
-        Ok(SeqNamer {
-            elem: None,
-            fixed: None,
-        })
+        Ok(SeqNamer { elem: None, fixed: None })
     }
 
     fn serialize_tuple(self, len: usize) -> R<SeqNamer> {
-        Ok(SeqNamer {
-            elem: None,
-            fixed: Some(len),
-        })
+        Ok(SeqNamer { elem: None, fixed: Some(len) })
     }
 
     fn serialize_struct(self, name: &'static str, _len: usize) -> R<StructNamer> {
@@ -138,9 +132,7 @@ impl SeqNamer {
         match &self.elem {
             None => self.elem = Some(ty),
             Some(first) if *first != ty => {
-                return Err(IntrospectError(format!(
-                    "mixed element types {first} and {ty}"
-                )))
+                return Err(IntrospectError(format!("mixed element types {first} and {ty}")))
             }
             Some(_) => {}
         }
@@ -148,9 +140,7 @@ impl SeqNamer {
     }
 
     fn finish(self) -> R<String> {
-        let elem = self
-            .elem
-            .ok_or_else(|| IntrospectError("empty sequence: give the sample an element".into()))?;
+        let elem = self.elem.ok_or_else(|| IntrospectError("empty sequence: give the sample an element".into()))?;
         Ok(match self.fixed {
             Some(n) => format!("{elem}[{n}]"),
             None => format!("{elem}[]"),
@@ -271,9 +261,6 @@ impl ser::Serializer for FieldLister {
         Err(IntrospectError("unsupported: enum".into()))
     }
     fn serialize_struct(self, name: &'static str, len: usize) -> R<FieldCollector> {
-        Ok(FieldCollector {
-            name,
-            fields: Vec::with_capacity(len),
-        })
+        Ok(FieldCollector { name, fields: Vec::with_capacity(len) })
     }
 }

@@ -37,12 +37,7 @@ pub const GUIDANCE_COMMAND: MessageSchema = MessageSchema {
 };
 
 /// Every `mats_msgs` type, in the order of `msg/CMakeLists.txt`.
-pub const ALL: [&MessageSchema; 4] = [
-    &VEHICLE_STATE,
-    &PHASE_EVENT,
-    &GUIDANCE_QUERY,
-    &GUIDANCE_COMMAND,
-];
+pub const ALL: [&MessageSchema; 4] = [&VEHICLE_STATE, &PHASE_EVENT, &GUIDANCE_QUERY, &GUIDANCE_COMMAND];
 
 /// State of one vehicle at one instant (`mats_msgs/msg/VehicleState`).
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]

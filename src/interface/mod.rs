@@ -21,9 +21,7 @@ mod tests;
 
 pub use cdr::{decode_cdr, encode_cdr, encode_cdr_into, CDR_LE_HEADER};
 pub use schema::{parse_msg, MessageSchema, MsgConstant, MsgDefinition, MsgField, MsgParseError};
-pub use standard::{
-    builtin_interfaces, geometry_msgs, nav_msgs, rosgraph_msgs, std_msgs, tf2_msgs,
-};
+pub use standard::{builtin_interfaces, geometry_msgs, nav_msgs, rosgraph_msgs, std_msgs, tf2_msgs};
 
 use serde::de::DeserializeOwned;
 use serde::Serialize;

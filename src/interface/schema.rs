@@ -17,13 +17,12 @@ pub struct MessageSchema {
 }
 
 /// The line rosbag2 puts between the definitions of a `ros2msg` schema: 80 `=`.
-const DELIMITER: &str =
-    "================================================================================";
+const DELIMITER: &str = "================================================================================";
 
 /// Field types that are not messages.
 const PRIMITIVE_TYPES: [&str; 14] = [
-    "bool", "byte", "char", "float32", "float64", "int8", "uint8", "int16", "uint16", "int32",
-    "uint32", "int64", "uint64", "string",
+    "bool", "byte", "char", "float32", "float64", "int8", "uint8", "int16", "uint16", "int32", "uint32", "int64",
+    "uint64", "string",
 ];
 
 impl MessageSchema {
@@ -85,11 +84,7 @@ fn append_deps(schema: &MessageSchema, out: &mut String, seen: &mut Vec<&'static
     }
 }
 
-fn collect_deps(
-    schema: &MessageSchema,
-    seen: &mut Vec<&'static str>,
-    out: &mut Vec<&'static MessageSchema>,
-) {
+fn collect_deps(schema: &MessageSchema, seen: &mut Vec<&'static str>, out: &mut Vec<&'static MessageSchema>) {
     for dep in sorted_deps(schema) {
         if !seen.contains(&dep.name) {
             seen.push(dep.name);
@@ -180,37 +175,19 @@ pub fn parse_msg(text: &str, package: &str) -> Result<MsgDefinition, MsgParseErr
         }
         let (ty, rest) = match trimmed.split_once(char::is_whitespace) {
             Some((t, r)) => (t, r.trim_start()),
-            None => {
-                return Err(MsgParseError::Malformed {
-                    line: i + 1,
-                    text: raw.to_string(),
-                })
-            }
+            None => return Err(MsgParseError::Malformed { line: i + 1, text: raw.to_string() }),
         };
         let is_string = base_type(ty) == "string";
-        let name_end = rest
-            .find(|c: char| c.is_whitespace() || c == '=')
-            .unwrap_or(rest.len());
+        let name_end = rest.find(|c: char| c.is_whitespace() || c == '=').unwrap_or(rest.len());
         let name = &rest[..name_end];
         let after = rest[name_end..].trim_start();
         if name.is_empty() || name.starts_with('#') {
-            return Err(MsgParseError::Malformed {
-                line: i + 1,
-                text: raw.to_string(),
-            });
+            return Err(MsgParseError::Malformed { line: i + 1, text: raw.to_string() });
         }
         if let Some(value) = after.strip_prefix('=') {
             // String constants take the rest of the line verbatim; others end at a comment.
-            let value = if is_string {
-                value.trim()
-            } else {
-                strip_comment(value)
-            };
-            def.constants.push(MsgConstant {
-                ty: ty.to_string(),
-                name: name.to_string(),
-                value: value.to_string(),
-            });
+            let value = if is_string { value.trim() } else { strip_comment(value) };
+            def.constants.push(MsgConstant { ty: ty.to_string(), name: name.to_string(), value: value.to_string() });
         } else {
             let default = strip_comment(after);
             def.fields.push(MsgField {

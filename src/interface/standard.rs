@@ -29,17 +29,13 @@ pub(crate) mod fixed_array {
         fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<[f64; N], A::Error> {
             let mut out = [0.0; N];
             for (i, slot) in out.iter_mut().enumerate() {
-                *slot = seq
-                    .next_element()?
-                    .ok_or_else(|| de::Error::invalid_length(i, &self))?;
+                *slot = seq.next_element()?.ok_or_else(|| de::Error::invalid_length(i, &self))?;
             }
             Ok(out)
         }
     }
 
-    pub fn deserialize<'de, D: Deserializer<'de>, const N: usize>(
-        d: D,
-    ) -> Result<[f64; N], D::Error> {
+    pub fn deserialize<'de, D: Deserializer<'de>, const N: usize>(d: D) -> Result<[f64; N], D::Error> {
         d.deserialize_tuple(N, ArrayVisitor::<N>)
     }
 }
@@ -58,9 +54,7 @@ pub mod builtin_interfaces {
     };
 
     /// A point in time as seconds and nanoseconds; in mats, simulation time since T = 0.
-    #[derive(
-        Debug, Clone, Copy, Default, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize,
-    )]
+    #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
     pub struct Time {
         /// Whole seconds, s (may be negative).
         pub sec: i32,
@@ -172,12 +166,7 @@ pub mod geometry_msgs {
 
     impl Default for Quaternion {
         fn default() -> Self {
-            Self {
-                x: 0.0,
-                y: 0.0,
-                z: 0.0,
-                w: 1.0,
-            }
+            Self { x: 0.0, y: 0.0, z: 0.0, w: 1.0 }
         }
     }
 
@@ -213,10 +202,7 @@ pub mod geometry_msgs {
 
     impl Default for PoseWithCovariance {
         fn default() -> Self {
-            Self {
-                pose: Pose::default(),
-                covariance: [0.0; 36],
-            }
+            Self { pose: Pose::default(), covariance: [0.0; 36] }
         }
     }
 
@@ -241,10 +227,7 @@ pub mod geometry_msgs {
 
     impl Default for TwistWithCovariance {
         fn default() -> Self {
-            Self {
-                twist: Twist::default(),
-                covariance: [0.0; 36],
-            }
+            Self { twist: Twist::default(), covariance: [0.0; 36] }
         }
     }
 
@@ -299,9 +282,7 @@ pub mod geometry_msgs {
 
 /// `nav_msgs`: odometry.
 pub mod nav_msgs {
-    use super::geometry_msgs::{
-        PoseWithCovariance, TwistWithCovariance, POSE_WITH_COVARIANCE, TWIST_WITH_COVARIANCE,
-    };
+    use super::geometry_msgs::{PoseWithCovariance, TwistWithCovariance, POSE_WITH_COVARIANCE, TWIST_WITH_COVARIANCE};
     use super::std_msgs::{Header, HEADER};
     use crate::interface::schema::MessageSchema;
     use crate::interface::RosMessage;

@@ -3,8 +3,7 @@
 
 use super::introspect::struct_fields;
 use super::mats_msgs::{
-    AttitudeMode, EventKind, GuidanceCommand, GuidanceQuery, InterruptKind, PhaseEvent,
-    PhaseRequest, VehicleState,
+    AttitudeMode, EventKind, GuidanceCommand, GuidanceQuery, InterruptKind, PhaseEvent, PhaseRequest, VehicleState,
 };
 use super::*;
 use builtin_interfaces::Time;
@@ -46,17 +45,12 @@ fn samples() -> BTreeMap<String, serde_json::Value> {
 /// The sample value of `T` from `testdata/samples.json` (shared with the Python generator).
 fn sample<T: RosMessage>() -> T {
     let all = samples();
-    let value = all
-        .get(T::SCHEMA.name)
-        .unwrap_or_else(|| panic!("samples.json has no {}", T::SCHEMA.name));
+    let value = all.get(T::SCHEMA.name).unwrap_or_else(|| panic!("samples.json has no {}", T::SCHEMA.name));
     serde_json::from_value(value.clone()).unwrap_or_else(|e| panic!("{}: {e}", T::SCHEMA.name))
 }
 
 fn schema_by_type_name(type_name: &str) -> Option<&'static MessageSchema> {
-    ALL_SCHEMAS
-        .iter()
-        .copied()
-        .find(|s| s.type_name() == type_name)
+    ALL_SCHEMAS.iter().copied().find(|s| s.type_name() == type_name)
 }
 
 /// Rewrites an introspected type (`Quaternion`, `TransformStamped[]`) to the `.msg` form
@@ -83,20 +77,10 @@ fn check_fields<T: RosMessage>(failures: &mut Vec<String>) {
     if rust_name != schema.type_name() {
         failures.push(format!("{}: rust struct is named {rust_name}", schema.name));
     }
-    let msg: Vec<(String, String)> = def
-        .fields
-        .iter()
-        .map(|f| (f.name.clone(), f.ty.clone()))
-        .collect();
-    let rust: Vec<(String, String)> = rust_fields
-        .iter()
-        .map(|(n, t)| (n.clone(), rust_type_to_msg(t)))
-        .collect();
+    let msg: Vec<(String, String)> = def.fields.iter().map(|f| (f.name.clone(), f.ty.clone())).collect();
+    let rust: Vec<(String, String)> = rust_fields.iter().map(|(n, t)| (n.clone(), rust_type_to_msg(t))).collect();
     if msg != rust {
-        failures.push(format!(
-            "{}:\n  .msg fields: {msg:?}\n  rust fields: {rust:?}",
-            schema.name
-        ));
+        failures.push(format!("{}:\n  .msg fields: {msg:?}\n  rust fields: {rust:?}", schema.name));
     }
 }
 
@@ -120,21 +104,11 @@ fn declared_deps_match_msg_text() {
         let mut declared: Vec<String> = schema.deps.iter().map(|d| d.short_name()).collect();
         declared.sort();
         if declared != def.dependencies() {
-            failures.push(format!(
-                "{}: declared {declared:?}, text uses {:?}",
-                schema.name,
-                def.dependencies()
-            ));
+            failures.push(format!("{}: declared {declared:?}, text uses {:?}", schema.name, def.dependencies()));
         }
         for dep in schema.deps {
-            if !ALL_SCHEMAS
-                .iter()
-                .any(|s| std::ptr::eq(*s, *dep) || s.name == dep.name)
-            {
-                failures.push(format!(
-                    "{}: dep {} not in ALL_SCHEMAS",
-                    schema.name, dep.name
-                ));
+            if !ALL_SCHEMAS.iter().any(|s| std::ptr::eq(*s, *dep) || s.name == dep.name) {
+                failures.push(format!("{}: dep {} not in ALL_SCHEMAS", schema.name, dep.name));
             }
         }
     }
@@ -162,9 +136,7 @@ fn constants_of(schema: &MessageSchema) -> Vec<(String, String, String)> {
 }
 
 fn enum_constants<E: Copy + Into<u8>>(all: &[(&str, E)]) -> Vec<(String, String, String)> {
-    all.iter()
-        .map(|(n, v)| ("uint8".to_string(), n.to_string(), (*v).into().to_string()))
-        .collect()
+    all.iter().map(|(n, v)| ("uint8".to_string(), n.to_string(), (*v).into().to_string())).collect()
 }
 
 #[test]
@@ -173,10 +145,7 @@ fn mirror_constants_match_msg_text() {
     cmd.extend(enum_constants(PhaseRequest::ALL));
     let cases = [
         (&mats_msgs::PHASE_EVENT, enum_constants(EventKind::ALL)),
-        (
-            &mats_msgs::GUIDANCE_QUERY,
-            enum_constants(InterruptKind::ALL),
-        ),
+        (&mats_msgs::GUIDANCE_QUERY, enum_constants(InterruptKind::ALL)),
         (&mats_msgs::GUIDANCE_COMMAND, cmd),
         (&mats_msgs::VEHICLE_STATE, vec![]),
     ];
@@ -188,10 +157,7 @@ fn mirror_constants_match_msg_text() {
     }
     // The associated consts are the same numbers.
     assert_eq!(PhaseEvent::RUN_END, EventKind::RunEnd as u8);
-    assert_eq!(
-        GuidanceCommand::PHASE_REQUEST_JUMP,
-        PhaseRequest::Jump as u8
-    );
+    assert_eq!(GuidanceCommand::PHASE_REQUEST_JUMP, PhaseRequest::Jump as u8);
 }
 
 #[test]
@@ -200,33 +166,22 @@ fn enum_conversion_rejects_unknown_values() {
         assert_eq!(EventKind::try_from(u8::from(*kind)).expect("known"), *kind);
     }
     let err = AttitudeMode::try_from(7).expect_err("7 is not a mode");
-    assert_eq!(
-        err.to_string(),
-        "GuidanceCommand.attitude_mode = 7 is not one of the defined constants"
-    );
+    assert_eq!(err.to_string(), "GuidanceCommand.attitude_mode = 7 is not one of the defined constants");
 }
 
 /// The list in `rosidl_generate_interfaces(...)` of `msg/CMakeLists.txt`.
 fn cmake_interface_files() -> Vec<String> {
     let cmake = include_str!("../../msg/CMakeLists.txt");
-    let start = cmake
-        .find("rosidl_generate_interfaces(")
-        .expect("CMakeLists.txt calls rosidl_generate_interfaces");
+    let start = cmake.find("rosidl_generate_interfaces(").expect("CMakeLists.txt calls rosidl_generate_interfaces");
     let body = &cmake[start..];
     let body = &body[..body.find(')').expect("call is closed")];
-    body.split_whitespace()
-        .filter(|w| w.starts_with('"'))
-        .map(|w| w.trim_matches('"').to_string())
-        .collect()
+    body.split_whitespace().filter(|w| w.starts_with('"')).map(|w| w.trim_matches('"').to_string()).collect()
 }
 
 #[test]
 fn interface_package_lists_every_mats_message() {
     let listed = cmake_interface_files();
-    let expected: Vec<String> = mats_msgs::ALL
-        .iter()
-        .map(|s| format!("msg/{}.msg", s.type_name()))
-        .collect();
+    let expected: Vec<String> = mats_msgs::ALL.iter().map(|s| format!("msg/{}.msg", s.type_name())).collect();
     assert_eq!(listed, expected);
 
     let package_xml = include_str!("../../msg/package.xml");
@@ -262,10 +217,7 @@ fn mats_msg_fields_are_commented_snake_case() {
             );
         }
         for f in parse_msg(schema.text, "mats_msgs").expect("parses").fields {
-            let ok = f
-                .name
-                .chars()
-                .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_')
+            let ok = f.name.chars().all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_')
                 && !f.name.ends_with('_')
                 && !f.name.contains("__");
             assert!(ok, "{}: field {} is not snake_case", schema.name, f.name);
@@ -289,9 +241,7 @@ fn ros2msg_data_is_depth_first_sorted_once_each() {
     // rosbag2 (LocalMessageDefinitionSource) sorts each type's dependencies by name and
     // appends each type once, depth first.
     let msg_lines = |data: String| -> Vec<String> {
-        data.lines()
-            .filter_map(|l| l.strip_prefix("MSG: ").map(str::to_string))
-            .collect()
+        data.lines().filter_map(|l| l.strip_prefix("MSG: ").map(str::to_string)).collect()
     };
     assert_eq!(
         msg_lines(nav_msgs::ODOMETRY.ros2msg_data()),
@@ -309,18 +259,9 @@ fn ros2msg_data_is_depth_first_sorted_once_each() {
     );
     assert_eq!(
         msg_lines(mats_msgs::GUIDANCE_QUERY.ros2msg_data()),
-        [
-            "mats_msgs/VehicleState",
-            "geometry_msgs/Quaternion",
-            "std_msgs/Header",
-            "builtin_interfaces/Time",
-        ]
+        ["mats_msgs/VehicleState", "geometry_msgs/Quaternion", "std_msgs/Header", "builtin_interfaces/Time",]
     );
-    let names: Vec<&str> = mats_msgs::GUIDANCE_QUERY
-        .all_deps()
-        .iter()
-        .map(|s| s.name)
-        .collect();
+    let names: Vec<&str> = mats_msgs::GUIDANCE_QUERY.all_deps().iter().map(|s| s.name).collect();
     assert_eq!(names.len(), 4);
 }
 
@@ -362,10 +303,7 @@ fn hex(bytes: &[u8]) -> String {
     bytes.iter().map(|b| format!("{b:02x}")).collect()
 }
 
-fn check_rosbags_bytes<T: RosMessage>(
-    reference: &BTreeMap<String, String>,
-    failures: &mut Vec<String>,
-) {
+fn check_rosbags_bytes<T: RosMessage>(reference: &BTreeMap<String, String>, failures: &mut Vec<String>) {
     let ours = hex(&encode_cdr(&sample::<T>()).expect("encodes"));
     match reference.get(T::SCHEMA.name) {
         None => failures.push(format!("{}: no reference payload", T::SCHEMA.name)),
@@ -402,16 +340,10 @@ fn val_rosbags_cdr_bytes() {
 #[test]
 fn decode_rejects_bad_payloads_without_panicking() {
     let good = encode_cdr(&sample::<VehicleState>()).expect("encodes");
-    assert!(matches!(
-        decode_cdr::<VehicleState>(&good[..3]),
-        Err(InterfaceError::TooShort { len: 3 })
-    ));
+    assert!(matches!(decode_cdr::<VehicleState>(&good[..3]), Err(InterfaceError::TooShort { len: 3 })));
     let mut xcdr2 = good.clone();
     xcdr2[1] = 0x07;
-    assert!(matches!(
-        decode_cdr::<VehicleState>(&xcdr2),
-        Err(InterfaceError::UnsupportedEncapsulation(0x00, 0x07))
-    ));
+    assert!(matches!(decode_cdr::<VehicleState>(&xcdr2), Err(InterfaceError::UnsupportedEncapsulation(0x00, 0x07))));
     for cut in [5, 20, good.len() / 2, good.len() - 1] {
         let err = decode_cdr::<VehicleState>(&good[..cut]).expect_err("truncated");
         assert!(matches!(err, InterfaceError::Decode { .. }), "{err}");
@@ -437,15 +369,8 @@ fn time_from_nanos_floors_seconds() {
     assert_eq!(t.to_nanos(), 412_500_000_000);
     let max = i64::from(i32::MAX) * 1_000_000_000 + 999_999_999;
     assert_eq!(Time::from_nanos(max).expect("in range").to_nanos(), max);
-    assert!(matches!(
-        Time::from_nanos(max + 1),
-        Err(InterfaceError::TimeOutOfRange { .. })
-    ));
-    assert_eq!(
-        Quaternion::default().w,
-        1.0,
-        "identity, as the .msg default"
-    );
+    assert!(matches!(Time::from_nanos(max + 1), Err(InterfaceError::TimeOutOfRange { .. })));
+    assert_eq!(Quaternion::default().w, 1.0, "identity, as the .msg default");
 }
 
 #[test]
@@ -455,11 +380,8 @@ fn parse_msg_handles_defaults_constants_and_comments() {
         "geometry_msgs",
     )
     .expect("parses");
-    let fields: Vec<(&str, &str, Option<&str>)> = def
-        .fields
-        .iter()
-        .map(|f| (f.ty.as_str(), f.name.as_str(), f.default.as_deref()))
-        .collect();
+    let fields: Vec<(&str, &str, Option<&str>)> =
+        def.fields.iter().map(|f| (f.ty.as_str(), f.name.as_str(), f.default.as_deref())).collect();
     assert_eq!(
         fields,
         [
@@ -471,9 +393,6 @@ fn parse_msg_handles_defaults_constants_and_comments() {
     );
     assert_eq!(def.constants[0].value, "3");
     assert_eq!(def.constants[1].value, "a # not a comment");
-    assert_eq!(
-        def.dependencies(),
-        ["geometry_msgs/Point", "std_msgs/Header"]
-    );
+    assert_eq!(def.dependencies(), ["geometry_msgs/Point", "std_msgs/Header"]);
     assert!(parse_msg("float64\n", "p").is_err());
 }

@@ -4,8 +4,8 @@ use super::InitialState;
 use crate::body::CentralBody;
 use crate::frame::geodetic::{geodetic_to_body_fixed, Geodetic};
 use crate::frame::ned_from_earth_fixed;
-use crate::vars::elements;
 use crate::steering::LaunchFrame;
+use crate::vars::elements;
 use nalgebra::Vector3;
 
 /// Inertial position (m) and velocity (m/s) at T = 0 in the integration frame, or `None` for a

@@ -3,14 +3,16 @@
 //! print interrupts.
 
 use super::{initial_state, Mission};
+use crate::cosim::{
+    AttitudeCommand, Command, GuidanceLink, GuidanceQuery, InterruptKind, LinkAnswer, PhaseRequest, TimeoutPolicy,
+};
 use crate::dynamics::{build_forces, DynamicsError, PointMass3Dof, Propulsion, RunContext};
-use crate::cosim::{AttitudeCommand, Command, GuidanceLink, GuidanceQuery, InterruptKind, LinkAnswer, PhaseRequest, TimeoutPolicy};
-use crate::steering::{LaunchFrame, Steering};
-use nalgebra::UnitQuaternion;
 use crate::integrate::{IntegrateError, Integrator, StepOutcome};
 use crate::phase::locate::illinois;
 use crate::phase::{Criterion, MassChange, Phase};
+use crate::steering::{LaunchFrame, Steering};
 use crate::vars::{Derived, Var};
+use nalgebra::UnitQuaternion;
 use nalgebra::Vector3;
 use serde::Serialize;
 
@@ -225,7 +227,11 @@ pub fn run(mission: &Mission, sink: &mut dyn Sink) -> Result<RunSummary, RunErro
 
 /// Fly every vehicle of the mission, servicing guidance interrupts through `link`; vehicles
 /// that separate from another fly after it.
-pub fn run_with_guidance(mission: &Mission, sink: &mut dyn Sink, link: &mut dyn GuidanceLink) -> Result<RunSummary, RunError> {
+pub fn run_with_guidance(
+    mission: &Mission,
+    sink: &mut dyn Sink,
+    link: &mut dyn GuidanceLink,
+) -> Result<RunSummary, RunError> {
     let ctx = RunContext::new(mission).map_err(RunError::Setup)?;
     let env = Env { mission, ctx: &ctx, link: std::cell::RefCell::new(link), sequence: std::cell::Cell::new(0) };
     let mut summary = RunSummary::default();
@@ -545,7 +551,8 @@ fn fly_phase(
     sink.print_point(&PrintPoint { vehicle: name, phase: phase.id, d: &d0 })?;
     let mut held = Command::hold(0);
     if let Some(g) = phase.guidance.as_ref().filter(|g| g.at_phase_start) {
-        let out = interrupt(env, vehicle, phase, g, InterruptKind::PhaseStart, &d0, &mut sys, &mut held, sink, summary)?;
+        let out =
+            interrupt(env, vehicle, phase, g, InterruptKind::PhaseStart, &d0, &mut sys, &mut held, sink, summary)?;
         if let Some(stop) = out {
             let fin = derive(&mut sys, t0, y);
             st.attitude = fin.s.attitude;
@@ -685,7 +692,8 @@ fn fly_phase(
             if next_interrupt == Some(tb) {
                 let g = phase.guidance.as_ref().expect("periodic interrupts come from a guidance config");
                 let d = d_end.as_ref().expect("derived at an interrupt time");
-                let out = interrupt(env, vehicle, phase, g, InterruptKind::Periodic, d, &mut sys, &mut held, sink, summary)?;
+                let out =
+                    interrupt(env, vehicle, phase, g, InterruptKind::Periodic, d, &mut sys, &mut held, sink, summary)?;
                 k_interrupt += 1;
                 next_interrupt = every.map(|dt| t0 + dir * dt * k_interrupt as f64);
                 if let Some(stop) = out {
@@ -743,23 +751,36 @@ fn interrupt(
         sensed_accel_body_m_s2: d.s.sensed_accel_body_m_s2,
     };
     let answer = env.link.borrow_mut().exchange(&query, g.timeout_s)?;
-    let event = |sink: &mut dyn Sink, summary: &mut RunSummary, kind: PhaseEventKind, detail: String| -> Result<(), RunError> {
-        let ev = PhaseEventRecord { t_s: t, vehicle: name.into(), phase: phase.id, kind, criterion: None, detail: Some(detail) };
-        sink.event(&ev)?;
-        summary.events.push(ev);
-        Ok(())
-    };
+    let event =
+        |sink: &mut dyn Sink, summary: &mut RunSummary, kind: PhaseEventKind, detail: String| -> Result<(), RunError> {
+            let ev = PhaseEventRecord {
+                t_s: t,
+                vehicle: name.into(),
+                phase: phase.id,
+                kind,
+                criterion: None,
+                detail: Some(detail),
+            };
+            sink.event(&ev)?;
+            summary.events.push(ev);
+            Ok(())
+        };
     let engines = vehicle.engines.len();
     let mission = env.mission;
     let outcome: Result<Command, (PhaseEventKind, String)> = match answer {
-        LinkAnswer::Command(c) if c.sequence != sequence => {
-            Err((PhaseEventKind::CommandRejected, format!("answer carries sequence {} for query {sequence}", c.sequence)))
-        }
+        LinkAnswer::Command(c) if c.sequence != sequence => Err((
+            PhaseEventKind::CommandRejected,
+            format!("answer carries sequence {} for query {sequence}", c.sequence),
+        )),
         LinkAnswer::Command(c) => c
             .validate(engines, |p| mission.phase(p).is_some_and(|q| q.vehicle == phase.vehicle))
             .map_err(|e| (PhaseEventKind::CommandRejected, e.to_string())),
-        LinkAnswer::Timeout => Err((PhaseEventKind::Timeout, format!("no answer to query {sequence} within {} s", g.timeout_s))),
-        LinkAnswer::Disconnected => Err((PhaseEventKind::Timeout, format!("guidance peer disconnected at query {sequence}"))),
+        LinkAnswer::Timeout => {
+            Err((PhaseEventKind::Timeout, format!("no answer to query {sequence} within {} s", g.timeout_s)))
+        }
+        LinkAnswer::Disconnected => {
+            Err((PhaseEventKind::Timeout, format!("guidance peer disconnected at query {sequence}")))
+        }
     };
     let command = match outcome {
         Ok(c) => {
@@ -770,7 +791,13 @@ fn interrupt(
             event(sink, summary, kind, format!("{reason}; policy {}", g.policy_name))?;
             match &g.policy {
                 TimeoutPolicy::Abort => {
-                    return Err(RunError::GuidanceAbort { vehicle: name.into(), phase: phase.id, t_s: t, sequence, reason });
+                    return Err(RunError::GuidanceAbort {
+                        vehicle: name.into(),
+                        phase: phase.id,
+                        t_s: t,
+                        sequence,
+                        reason,
+                    });
                 }
                 TimeoutPolicy::Hold => {
                     sink.guidance(&query, None)?;

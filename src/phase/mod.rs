@@ -9,5 +9,8 @@ mod config;
 mod criterion;
 pub mod locate;
 
-pub use config::{GuidanceConfig, PropulsionConfig, AltitudeTable, AtmosphereConfig, AtmosphereTables, ForceConfig, SrpConfig, WindConfig, WindTables, GravityConfig, MassChange, Phase, Repeat};
+pub use config::{
+    AltitudeTable, AtmosphereConfig, AtmosphereTables, ForceConfig, GravityConfig, GuidanceConfig, MassChange, Phase,
+    PropulsionConfig, Repeat, SrpConfig, WindConfig, WindTables,
+};
 pub use criterion::{Criterion, CrossOp};

@@ -68,13 +68,13 @@ pub struct BodyState {
 }
 
 /// The attitude state of a print point: the one place the recorder (and the ROS publisher) get
-/// it from. The engine is 3DOF today, so this is the identity attitude, zero rates and zero
-/// sensed acceleration; fill it from `d` when attitude lands.
-pub fn body_state(_d: &Derived) -> BodyState {
+/// it from: the steering law's attitude and the sensed acceleration of the sample; body rates
+/// are zero until 6DOF lands (3DOF attitude laws carry no rate state).
+pub fn body_state(d: &Derived) -> BodyState {
     BodyState {
-        attitude: UnitQuaternion::identity(),
+        attitude: d.s.attitude,
         body_rates_rad_s: Vector3::zeros(),
-        sensed_accel_body_m_s2: Vector3::zeros(),
+        sensed_accel_body_m_s2: d.s.sensed_accel_body_m_s2,
     }
 }
 

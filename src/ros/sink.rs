@@ -57,7 +57,8 @@ impl Sink for RosSink<'_> {
     }
 
     fn event(&mut self, e: &PhaseEventRecord) -> std::io::Result<()> {
-        let stamp = crate::interface::builtin_interfaces::Time::from_nanos((e.t_s * 1e9).round() as i64).unwrap_or_default();
+        let stamp =
+            crate::interface::builtin_interfaces::Time::from_nanos((e.t_s * 1e9).round() as i64).unwrap_or_default();
         let ev = PhaseEvent {
             header: Header { stamp, frame_id: self.node.config().frame_id.clone() },
             vehicle: e.vehicle.clone(),

@@ -9,8 +9,8 @@
 //! hold; constant body rates from a start attitude; and a commanded quaternion. This module
 //! does not integrate anything: every law is a closed-form function of time and state.
 
-use crate::vehicle::Quantity;
 use crate::vars::Var;
+use crate::vehicle::Quantity;
 use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
 
 /// The launch frame of a vehicle: the geodetic vertical at the pad at T = 0 and the firing
@@ -151,7 +151,12 @@ mod tests {
         LaunchFrame::new(Vector3::new(1.0, 0.0, 0.0), Vector3::new(0.0, 1.0, 0.0))
     }
 
-    fn input<'a>(lf: &'a LaunchFrame, r: &'a Vector3<f64>, v: &'a Vector3<f64>, q0: &'a UnitQuaternion<f64>) -> SteeringInput<'a> {
+    fn input<'a>(
+        lf: &'a LaunchFrame,
+        r: &'a Vector3<f64>,
+        v: &'a Vector3<f64>,
+        q0: &'a UnitQuaternion<f64>,
+    ) -> SteeringInput<'a> {
         static POLE: Vector3<f64> = Vector3::new(0.0, 0.0, 1.0);
         SteeringInput { dt_s: 2.0, r_m: r, v_m_s: v, v_air_m_s: v, launch: lf, start: q0, pole: &POLE }
     }

@@ -7,14 +7,7 @@ fn observed_orders(errors: &[f64]) -> Vec<f64> {
     errors.windows(2).map(|w| (w[0] / w[1]).log2()).collect()
 }
 
-fn check_orders(
-    what: &str,
-    method: Method,
-    expected: f64,
-    slack: f64,
-    counts: &[usize],
-    errors: &[f64],
-) {
+fn check_orders(what: &str, method: Method, expected: f64, slack: f64, counts: &[usize], errors: &[f64]) {
     let orders = observed_orders(errors);
     let ok = orders.iter().all(|o| (o - expected).abs() <= slack);
     assert!(
@@ -50,16 +43,7 @@ fn conv_fixed_step_decay() {
         let errors: Vec<f64> = counts
             .iter()
             .map(|&n| {
-                (run(
-                    m,
-                    fixed(2.0 / n as f64),
-                    &mut Decay { lambda: -1.0 },
-                    0.0,
-                    &[1.0],
-                    2.0,
-                )
-                .unwrap()
-                .0[0]
+                (run(m, fixed(2.0 / n as f64), &mut Decay { lambda: -1.0 }, 0.0, &[1.0], 2.0).unwrap().0[0]
                     - (-2.0f64).exp())
                 .abs()
             })
@@ -86,15 +70,9 @@ fn conv_fixed_step_oscillator() {
         let errors: Vec<f64> = counts
             .iter()
             .map(|&n| {
-                let (y, _) = run(
-                    m,
-                    fixed(t1 / (periods * n as f64)),
-                    &mut Oscillator { omega: 1.0 },
-                    0.0,
-                    &[1.0, 0.0],
-                    t1,
-                )
-                .unwrap();
+                let (y, _) =
+                    run(m, fixed(t1 / (periods * n as f64)), &mut Oscillator { omega: 1.0 }, 0.0, &[1.0, 0.0], t1)
+                        .unwrap();
                 max_diff(&y, &oscillator_exact(1.0, t1))
             })
             .collect();
@@ -121,24 +99,14 @@ fn conv_fixed_step_kepler() {
         let errors: Vec<f64> = counts
             .iter()
             .map(|&n| {
-                let (y, _) = run(
-                    m,
-                    fixed(t1 / (orbits * n as f64)),
-                    &mut TwoBody { mu: 1.0 },
-                    0.0,
-                    &orbit.state(0.0),
-                    t1,
-                )
-                .unwrap();
+                let (y, _) =
+                    run(m, fixed(t1 / (orbits * n as f64)), &mut TwoBody { mu: 1.0 }, 0.0, &orbit.state(0.0), t1)
+                        .unwrap();
                 max_diff(&y, &orbit.state(t1))
             })
             .collect();
         // Gauss–Jackson's counts grow by √2: halve the orders to compare per halving.
-        let errors = if m == Method::GaussJackson8 {
-            errors.iter().map(|e| e * e).collect::<Vec<_>>()
-        } else {
-            errors
-        };
+        let errors = if m == Method::GaussJackson8 { errors.iter().map(|e| e * e).collect::<Vec<_>>() } else { errors };
         let (p, slack) = expected(m);
         check_orders("kepler", m, p, slack, &counts, &errors);
     }
@@ -148,10 +116,7 @@ fn conv_fixed_step_kepler() {
 fn slope(tols: &[f64], errs: &[f64]) -> f64 {
     let xs: Vec<f64> = tols.iter().map(|t| t.log10()).collect();
     let ys: Vec<f64> = errs.iter().map(|e| e.log10()).collect();
-    let (mx, my) = (
-        xs.iter().sum::<f64>() / xs.len() as f64,
-        ys.iter().sum::<f64>() / ys.len() as f64,
-    );
+    let (mx, my) = (xs.iter().sum::<f64>() / xs.len() as f64, ys.iter().sum::<f64>() / ys.len() as f64);
     let sxy: f64 = xs.iter().zip(&ys).map(|(x, y)| (x - mx) * (y - my)).sum();
     let sxx: f64 = xs.iter().map(|x| (x - mx) * (x - mx)).sum();
     sxy / sxx
@@ -169,15 +134,9 @@ fn conv_tolerance_proportionality_embedded_pairs() {
         let errs: Vec<f64> = tols
             .iter()
             .map(|&tol| {
-                let (y, _) = run(
-                    m,
-                    variable(tol, 1e-3 * tol, 1e-3, 1.0),
-                    &mut TwoBody { mu: 1.0 },
-                    0.0,
-                    &orbit.state(0.0),
-                    t1,
-                )
-                .unwrap();
+                let (y, _) =
+                    run(m, variable(tol, 1e-3 * tol, 1e-3, 1.0), &mut TwoBody { mu: 1.0 }, 0.0, &orbit.state(0.0), t1)
+                        .unwrap();
                 max_diff(&y, &orbit.state(t1))
             })
             .collect();
@@ -190,10 +149,7 @@ fn conv_tolerance_proportionality_embedded_pairs() {
         );
         // And the error is not far above the tolerance times the number of steps (≤ 200 here).
         for (tol, err) in tols.iter().zip(&errs) {
-            assert!(
-                *err < 200.0 * tol,
-                "{m}: error {err:.2e} at rel_tol {tol:.0e}"
-            );
+            assert!(*err < 200.0 * tol, "{m}: error {err:.2e} at rel_tol {tol:.0e}");
         }
     }
 }
@@ -206,17 +162,9 @@ fn val_local_error_within_tolerance() {
     // estimates are asymptotically exact for RKF7(8) and step doubling, pessimistic for DOPRI).
     let orbit = Orbit::unit(0.3);
     let t1 = orbit.period();
-    for m in [
-        Method::ImprovedEuler,
-        Method::RungeKuttaGill,
-        Method::Rkf78,
-        Method::DormandPrince54,
-    ] {
+    for m in [Method::ImprovedEuler, Method::RungeKuttaGill, Method::Rkf78, Method::DormandPrince54] {
         for tol in [1e-7, 1e-10] {
-            let tolv = Tol {
-                rel: tol,
-                abs: 1e-3 * tol,
-            };
+            let tolv = Tol { rel: tol, abs: 1e-3 * tol };
             let mut it = Integrator::new(m, variable(tol, 1e-3 * tol, 1e-4, 1.0), 6).unwrap();
             let mut sys = TwoBody { mu: 1.0 };
             it.start(&mut sys, 0.0, &orbit.state(0.0)).unwrap();
@@ -224,9 +172,8 @@ fn val_local_error_within_tolerance() {
             while it.t() != t1 {
                 it.step(&mut sys, t1).unwrap();
                 let exact = Orbit::through(1.0, it.y_prev(), it.t_prev()).state(it.t());
-                let ratio = (0..6)
-                    .map(|i| tolv.ratio(it.y()[i] - exact[i], it.y_prev()[i], it.y()[i]))
-                    .fold(0.0, f64::max);
+                let ratio =
+                    (0..6).map(|i| tolv.ratio(it.y()[i] - exact[i], it.y_prev()[i], it.y()[i])).fold(0.0, f64::max);
                 if ratio > worst {
                     (worst, worst_t) = (ratio, it.t());
                 }
@@ -259,20 +206,10 @@ fn val_multistep_variable_step_tracks_tolerance() {
             }
             let err = max_diff(it.y(), &orbit.state(t1));
             let st = it.stats();
-            assert!(
-                h_max > 4.0 * h_min,
-                "{m} tol {tol:e}: steps {h_min:.2e}..{h_max:.2e} do not adapt"
-            );
-            assert!(
-                st.restarts >= 2,
-                "{m} tol {tol:e}: {} restarts",
-                st.restarts
-            );
+            assert!(h_max > 4.0 * h_min, "{m} tol {tol:e}: steps {h_min:.2e}..{h_max:.2e} do not adapt");
+            assert!(st.restarts >= 2, "{m} tol {tol:e}: {} restarts", st.restarts);
             let bound = 10.0 * st.accepted_steps as f64 * tol;
-            assert!(
-                err < bound,
-                "{m} tol {tol:e}: error {err:.2e} above 10 N tol = {bound:.2e} ({st:?})"
-            );
+            assert!(err < bound, "{m} tol {tol:e}: error {err:.2e} above 10 N tol = {bound:.2e} ({st:?})");
             errs.push(err);
         }
         assert!(
@@ -303,24 +240,14 @@ fn val_rkf78_roundoff_floor() {
             t1,
         )
         .unwrap();
-        rows.push((
-            k,
-            max_diff(&y[..3], &orbit.state(t1)[..3]),
-            st.accepted_steps,
-        ));
+        rows.push((k, max_diff(&y[..3], &orbit.state(t1)[..3]), st.accepted_steps));
     }
-    let table = rows
-        .iter()
-        .map(|(k, e, n)| format!("rel_tol 1e-{k}: {e:.3e} m, {n} steps"))
-        .collect::<Vec<_>>()
-        .join("\n");
+    let table =
+        rows.iter().map(|(k, e, n)| format!("rel_tol 1e-{k}: {e:.3e} m, {n} steps")).collect::<Vec<_>>().join("\n");
     let row = |k: i32| *rows.iter().find(|r| r.0 == k).unwrap();
     assert!(
         row(9).1 > 1e4 * row(15).1 && row(15).1 > 30.0 * row(17).1,
         "error stopped falling above rel_tol 1e-17:\n{table}"
     );
-    assert!(
-        row(18).1 > 0.3 * row(17).1 && row(18).2 > 2 * row(17).2,
-        "no round-off floor at rel_tol 1e-18:\n{table}"
-    );
+    assert!(row(18).1 > 0.3 * row(17).1 && row(18).2 > 2 * row(17).2, "no round-off floor at rel_tol 1e-18:\n{table}");
 }

@@ -57,11 +57,7 @@ fn regress_no_allocation_after_new() {
     // truncate_last_step, for every method and both controls: not one allocation.
     let probe = allocations();
     drop(std::hint::black_box(vec![0u8; 16]));
-    assert_eq!(
-        allocations(),
-        probe + 1,
-        "the counting allocator does not count"
-    );
+    assert_eq!(allocations(), probe + 1, "the counting allocator does not count");
     let orbit = Orbit::unit(0.6);
     let y0 = orbit.state(0.0);
     for m in Method::ALL {

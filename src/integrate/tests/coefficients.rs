@@ -1,9 +1,7 @@
 //! The coefficient sets themselves: Butcher order conditions, Gauss–Jackson against the
 //! published tables, Adams weights, Gill's two forms and its round-off reduction, Hermite.
 
-use super::super::poly::{
-    gj_error_constants, gj_ratio, hermite2, hermite3, lagrange_integrals, Ratio,
-};
+use super::super::poly::{gj_error_constants, gj_ratio, hermite2, hermite3, lagrange_integrals, Ratio};
 use super::super::tableau::{gill_butcher, Tableau, DOPRI54, DOPRI54_B4, RKF78, RKF78_B8};
 use super::*;
 
@@ -59,22 +57,11 @@ fn rooted_trees(max: usize) -> Vec<Tree> {
 }
 
 fn full_a(t: &Tableau) -> Vec<Vec<f64>> {
-    (0..t.stages)
-        .map(|i| {
-            (0..t.stages)
-                .map(|j| t.a[i].get(j).copied().unwrap_or(0.0))
-                .collect()
-        })
-        .collect()
+    (0..t.stages).map(|i| (0..t.stages).map(|j| t.a[i].get(j).copied().unwrap_or(0.0)).collect()).collect()
 }
 
 /// Largest residual `|Σ b Φ(t) − 1/γ(t)|` over the trees of exactly order `p` … and below.
-fn worst_residual(
-    a: &[Vec<f64>],
-    b: &[f64],
-    trees: &[Tree],
-    orders: std::ops::RangeInclusive<usize>,
-) -> f64 {
+fn worst_residual(a: &[Vec<f64>], b: &[f64], trees: &[Tree], orders: std::ops::RangeInclusive<usize>) -> f64 {
     trees
         .iter()
         .filter(|t| orders.contains(&t.order()))
@@ -92,11 +79,7 @@ fn val_butcher_order_conditions() {
     let trees = rooted_trees(9);
     assert_eq!(trees.iter().filter(|t| t.order() <= 8).count(), 200);
     assert_eq!(trees.len(), 486);
-    let pad = |b: &[f64], s: usize| {
-        (0..s)
-            .map(|i| b.get(i).copied().unwrap_or(0.0))
-            .collect::<Vec<_>>()
-    };
+    let pad = |b: &[f64], s: usize| (0..s).map(|i| b.get(i).copied().unwrap_or(0.0)).collect::<Vec<_>>();
     let (a78, a54) = (full_a(&RKF78), full_a(&DOPRI54));
     type Case<'a> = (&'a str, &'a [Vec<f64>], Vec<f64>, usize);
     let cases: [Case; 4] = [
@@ -107,26 +90,15 @@ fn val_butcher_order_conditions() {
     ];
     for (name, a, b, p) in cases {
         let r = worst_residual(a, &b, &trees, 1..=p);
-        assert!(
-            r < 1e-13,
-            "{name}: order-condition residual {r:.3e} up to order {p}"
-        );
+        assert!(r < 1e-13, "{name}: order-condition residual {r:.3e} up to order {p}");
         let next = worst_residual(a, &b, &trees, p + 1..=p + 1);
-        assert!(
-            next > 1e-6,
-            "{name}: order {} conditions also hold ({next:.3e})",
-            p + 1
-        );
+        assert!(next > 1e-6, "{name}: order {} conditions also hold ({next:.3e})", p + 1);
     }
     // Row sums equal the nodes, and the error weights are b − b̂.
     for t in [&RKF78, &DOPRI54] {
         for i in 0..t.stages {
             let s: f64 = t.a[i].iter().sum();
-            assert!(
-                (s - t.c[i]).abs() < 1e-14,
-                "row {i}: Σa = {s}, c = {}",
-                t.c[i]
-            );
+            assert!((s - t.c[i]).abs() < 1e-14, "row {i}: Σa = {s}, c = {}", t.c[i]);
         }
     }
     for (t, bhat) in [(&RKF78, &RKF78_B8[..]), (&DOPRI54, &DOPRI54_B4[..])] {
@@ -231,14 +203,9 @@ fn regress_gill_register_form_is_gill_tableau() {
         }
         sys.rhs(t0 + c[i] * h, &yi, &mut k[i]);
     }
-    let butcher: Vec<f64> = (0..2)
-        .map(|d| y0[d] + h * (0..4).map(|i| b[i] * k[i][d]).sum::<f64>())
-        .collect();
+    let butcher: Vec<f64> = (0..2).map(|d| y0[d] + h * (0..4).map(|i| b[i] * k[i][d]).sum::<f64>()).collect();
     let (y, _) = run(Method::RungeKuttaGill, fixed(h), &mut sys, t0, &y0, t0 + h).unwrap();
-    assert!(
-        max_diff(&y, &butcher) < 4.0 * f64::EPSILON,
-        "register form {y:?} vs tableau {butcher:?}"
-    );
+    assert!(max_diff(&y, &butcher) < 4.0 * f64::EPSILON, "register form {y:?} vs tableau {butcher:?}");
 }
 
 /// `y' = c`: the solution grows linearly, and all the error is rounding.
@@ -272,11 +239,7 @@ fn val_gill_roundoff_reduction() {
     }
     let plain_err = (y - exact).abs();
     let ulp = f64::EPSILON * exact;
-    assert!(
-        gill_err <= 4.0 * ulp,
-        "Gill register form: error {gill_err:.3e} ({:.1} ulp)",
-        gill_err / ulp
-    );
+    assert!(gill_err <= 4.0 * ulp, "Gill register form: error {gill_err:.3e} ({:.1} ulp)", gill_err / ulp);
     assert!(
         plain_err > 100.0 * gill_err.max(ulp),
         "plain form error {plain_err:.3e} not far above Gill's {gill_err:.3e}"
@@ -297,12 +260,7 @@ fn val_hermite_exact_for_polynomials() {
     let d5 = |x: f64| 1.0 - 0.8 * x + 0.6 * x * x - 3.6 * x.powi(3) + 1.75 * x.powi(4);
     let ts = [-1.3, 0.0, 0.6];
     for s in [-0.5, 0.1, 0.3, 0.55] {
-        let v = hermite3(
-            &ts,
-            [p5(ts[0]), p5(ts[1]), p5(ts[2])],
-            [d5(ts[0]), d5(ts[1]), d5(ts[2])],
-            s,
-        );
+        let v = hermite3(&ts, [p5(ts[0]), p5(ts[1]), p5(ts[2])], [d5(ts[0]), d5(ts[1]), d5(ts[2])], s);
         assert!((v - p5(s)).abs() < 1e-13, "s = {s}: {v} vs {}", p5(s));
     }
 }

@@ -101,14 +101,8 @@ fn val_dense_output_leo_rkf78() {
             }
         }
     }
-    assert!(
-        worst < 1.0,
-        "interpolated position error {worst:.3} m at t = {worst_t:.1} s over {k} steps"
-    );
-    assert!(
-        worst_first < 50.0,
-        "first-step interpolated position error {worst_first:.3} m"
-    );
+    assert!(worst < 1.0, "interpolated position error {worst:.3} m at t = {worst_t:.1} s over {k} steps");
+    assert!(worst_first < 50.0, "first-step interpolated position error {worst_first:.3} m");
 }
 
 /// A few steps of `m`, then the last step's start and length.
@@ -129,52 +123,27 @@ fn regress_truncate_equals_fresh_step() {
     // integrator started at (t_prev, y_prev) gets with one step to t_new (bit for bit; Gill's
     // carry of rounding error from earlier steps allows a few ulps). state_at gives the same
     // without changing anything.
-    for m in [
-        Method::ImprovedEuler,
-        Method::RungeKuttaGill,
-        Method::Rkf78,
-        Method::DormandPrince54,
-    ] {
+    for m in [Method::ImprovedEuler, Method::RungeKuttaGill, Method::Rkf78, Method::DormandPrince54] {
         for variable_step in [false, true] {
-            let control = if variable_step {
-                variable(1e-9, 1e-12, 0.01, 1.0)
-            } else {
-                fixed(0.05)
-            };
+            let control = if variable_step { variable(1e-9, 1e-12, 0.01, 1.0) } else { fixed(0.05) };
             let (mut it, mut sys) = stepped(m, control, 5);
-            let (t0, y0, t_end, y_end) =
-                (it.t_prev(), it.y_prev().to_vec(), it.t(), it.y().to_vec());
+            let (t0, y0, t_end, y_end) = (it.t_prev(), it.y_prev().to_vec(), it.t(), it.y().to_vec());
             let t_new = t0 + 0.37 * (t_end - t0);
             let mut exact = [0.0; 6];
             it.state_at(&mut sys, t_new, &mut exact).unwrap();
-            assert_eq!(
-                (it.t(), it.y()),
-                (t_end, &y_end[..]),
-                "{m}: state_at changed the state"
-            );
+            assert_eq!((it.t(), it.y()), (t_end, &y_end[..]), "{m}: state_at changed the state");
             it.truncate_last_step(&mut sys, t_new).unwrap();
-            assert_eq!(
-                it.y(),
-                &exact[..],
-                "{m}: state_at and truncate_last_step differ"
-            );
+            assert_eq!(it.y(), &exact[..], "{m}: state_at and truncate_last_step differ");
             assert_eq!((it.t(), it.t_prev(), it.y_prev()), (t_new, t0, &y0[..]));
-            let fresh_control = if variable_step {
-                variable(1e-9, 1e-12, (t_new - t0).abs(), 1.0)
-            } else {
-                fixed((t_new - t0).abs())
-            };
+            let fresh_control =
+                if variable_step { variable(1e-9, 1e-12, (t_new - t0).abs(), 1.0) } else { fixed((t_new - t0).abs()) };
             let mut fresh = Integrator::new(m, fresh_control, 6).unwrap();
             fresh.start(&mut sys, t0, &y0).unwrap();
             fresh.step(&mut sys, t_new).unwrap();
             assert_eq!(fresh.stats().accepted_steps, 1);
             let scale = y0.iter().fold(0.0f64, |a, x| a.max(x.abs()));
             let d = max_diff(fresh.y(), it.y());
-            let allowed = if m == Method::RungeKuttaGill {
-                8.0 * f64::EPSILON * scale
-            } else {
-                0.0
-            };
+            let allowed = if m == Method::RungeKuttaGill { 8.0 * f64::EPSILON * scale } else { 0.0 };
             assert!(
                 d <= allowed,
                 "{m} (variable {variable_step}): truncated step differs from a fresh step by {d:.3e}"
@@ -199,21 +168,13 @@ fn regress_multistep_truncate_takes_polynomial_and_restarts() {
         assert_eq!(at, poly, "{m}: state_at is the polynomial");
         let restarts = it.stats().restarts;
         let orbit = Orbit::unit(0.3);
-        let grid_err =
-            max_diff(it.y_prev(), &orbit.state(t0)).max(max_diff(it.y(), &orbit.state(t_end)));
+        let grid_err = max_diff(it.y_prev(), &orbit.state(t0)).max(max_diff(it.y(), &orbit.state(t_end)));
         it.truncate_last_step(&mut sys, t_new).unwrap();
         assert_eq!(it.y(), &poly[..], "{m}");
         let e = max_diff(it.y(), &orbit.state(t_new));
-        assert!(
-            e <= 2.0 * grid_err,
-            "{m}: truncated state off by {e:.3e}, the grid states by {grid_err:.3e}"
-        );
+        assert!(e <= 2.0 * grid_err, "{m}: truncated state off by {e:.3e}, the grid states by {grid_err:.3e}");
         it.step(&mut sys, 100.0).unwrap();
-        assert_eq!(
-            it.stats().restarts,
-            restarts + 1,
-            "{m}: no restart after truncation"
-        );
+        assert_eq!(it.stats().restarts, restarts + 1, "{m}: no restart after truncation");
         assert_eq!(it.t_prev(), t_new);
     }
 }
@@ -227,20 +188,9 @@ fn regress_landing_leaves_grid_untouched() {
     // (error-constant ratios: Adams 251/19 ≈ 13.2; Gauss–Jackson velocity ≈ 41.3, position
     // ≈ 32.3), so it is within (1 + k) × the grid's own error.
     let orbit = Orbit::unit(0.3);
-    for (m, h, k) in [
-        (Method::AdamsMoulton4, 0.01, 13.2),
-        (Method::GaussJackson8, 0.05, 41.3),
-    ] {
+    for (m, h, k) in [(Method::AdamsMoulton4, 0.01, 13.2), (Method::GaussJackson8, 0.05, 41.3)] {
         let t1 = 40.0 * h;
-        let (plain, _) = run(
-            m,
-            fixed(h),
-            &mut TwoBody { mu: 1.0 },
-            0.0,
-            &orbit.state(0.0),
-            t1,
-        )
-        .unwrap();
+        let (plain, _) = run(m, fixed(h), &mut TwoBody { mu: 1.0 }, 0.0, &orbit.state(0.0), t1).unwrap();
         let mut it = Integrator::new(m, fixed(h), 6).unwrap();
         let mut sys = TwoBody { mu: 1.0 };
         it.start(&mut sys, 0.0, &orbit.state(0.0)).unwrap();
@@ -256,11 +206,7 @@ fn regress_landing_leaves_grid_untouched() {
                 "{m}: landing at {stop} off by {e:.3e}, grid before it by {grid_err:.3e}"
             );
         }
-        assert_eq!(
-            it.y(),
-            &plain[..],
-            "{m}: intermediate landings changed the final state"
-        );
+        assert_eq!(it.y(), &plain[..], "{m}: intermediate landings changed the final state");
     }
 }
 
@@ -271,36 +217,11 @@ fn val_backward_integration() {
     let orbit = Orbit::unit(0.3);
     let t1 = 2.0;
     for m in Method::ALL {
-        for control in [
-            fixed(if m == Method::ImprovedEuler {
-                0.002
-            } else {
-                0.02
-            }),
-            variable(1e-9, 1e-12, 0.01, 1.0),
-        ] {
-            let (fwd, _) = run(
-                m,
-                control,
-                &mut TwoBody { mu: 1.0 },
-                0.0,
-                &orbit.state(0.0),
-                t1,
-            )
-            .unwrap();
-            let (back, st) = run(
-                m,
-                control,
-                &mut TwoBody { mu: 1.0 },
-                t1,
-                &orbit.state(t1),
-                0.0,
-            )
-            .unwrap();
-            let (e_fwd, e_back) = (
-                max_diff(&fwd, &orbit.state(t1)),
-                max_diff(&back, &orbit.state(0.0)),
-            );
+        for control in [fixed(if m == Method::ImprovedEuler { 0.002 } else { 0.02 }), variable(1e-9, 1e-12, 0.01, 1.0)]
+        {
+            let (fwd, _) = run(m, control, &mut TwoBody { mu: 1.0 }, 0.0, &orbit.state(0.0), t1).unwrap();
+            let (back, st) = run(m, control, &mut TwoBody { mu: 1.0 }, t1, &orbit.state(t1), 0.0).unwrap();
+            let (e_fwd, e_back) = (max_diff(&fwd, &orbit.state(t1)), max_diff(&back, &orbit.state(0.0)));
             assert!(
                 e_back <= 3.0 * e_fwd + 1e-13,
                 "{m} {control:?}: backward error {e_back:.3e} vs forward {e_fwd:.3e} ({st:?})"
