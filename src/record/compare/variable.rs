@@ -271,6 +271,9 @@ impl Variable {
             V::Velocity => norm(&sub(&a.velocity_m_s, &b.velocity_m_s)),
             V::Attitude => {
                 let (p, q) = (&a.attitude, &b.attitude);
+                if p == q {
+                    return 0.0;
+                }
                 // Relative rotation p⁻¹ q, without normalising either (both are unit).
                 let w = p.w * q.w + p.x * q.x + p.y * q.y + p.z * q.z;
                 let x = p.w * q.x - p.x * q.w - p.y * q.z + p.z * q.y;

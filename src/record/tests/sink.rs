@@ -128,14 +128,18 @@ fn regress_sink_states_match_the_print_points() {
         assert_eq!(s.time_since_phase_start_s, d.s.t_s - d.s.t_phase_start_s);
         let epoch = m.epoch + hifitime::Duration::from_total_nanoseconds(i128::from(ns));
         assert_eq!(s.epoch, epoch.to_string());
-        // 3DOF: identity attitude, so the odometry twist is the inertial velocity.
+        // The odometry twist is the inertial velocity in body axes: rotate it back.
         let (_, o) = &odoms[k];
         assert_eq!(o.header, s.header.clone().with_frame("mats_j2000"));
         assert_eq!(o.child_frame_id, "capsule/base_link");
         let p = o.pose.pose.position;
         assert_eq!([p.x, p.y, p.z], s.position_m);
         let v = o.twist.twist.linear;
-        assert_eq!([v.x, v.y, v.z], s.velocity_m_s);
+        let a = s.attitude;
+        let q = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(a.w, a.x, a.y, a.z));
+        let back = q * nalgebra::Vector3::new(v.x, v.y, v.z);
+        let err = (back - nalgebra::Vector3::from(s.velocity_m_s)).norm();
+        assert!(err < 1e-9 * nalgebra::Vector3::from(s.velocity_m_s).norm().max(1.0), "twist error {err} m/s");
         let (_, tf) = &tfs[k];
         let base = &tf.transforms[0];
         assert_eq!((base.header.frame_id.as_str(), base.child_frame_id.as_str()), ("mats_j2000", "capsule/base_link"));
