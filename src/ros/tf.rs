@@ -10,7 +10,7 @@ use crate::interface::geometry_msgs::{
 use crate::interface::mats_msgs::VehicleState;
 use crate::interface::nav_msgs::Odometry;
 use crate::interface::std_msgs::Header;
-use nalgebra::{Matrix3, Quaternion as NaQuaternion, Rotation3, UnitQuaternion, Vector3};
+use nalgebra::{Quaternion as NaQuaternion, UnitQuaternion, Vector3};
 
 /// Name of the central body's body-fixed frame on `/tf` (REP-105 `earth`).
 pub const EARTH_FRAME: &str = "earth";
@@ -46,13 +46,7 @@ fn wire_vec(v: &Vector3<f64>) -> WireVector3 {
 /// `lon_rad` to the body-fixed frame (columns: east, north, up unit vectors in body-fixed axes;
 /// up is the ellipsoid normal).
 pub fn enu_rotation(lat_rad: f64, lon_rad: f64) -> UnitQuaternion<f64> {
-    let (sp, cp) = lat_rad.sin_cos();
-    let (sl, cl) = lon_rad.sin_cos();
-    let east = Vector3::new(-sl, cl, 0.0);
-    let north = Vector3::new(-sp * cl, -sp * sl, cp);
-    let up = Vector3::new(cp * cl, cp * sl, sp);
-    let m = Matrix3::from_columns(&[east, north, up]);
-    UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(m))
+    crate::record::enu_orientation(lat_rad, lon_rad)
 }
 
 /// `nav_msgs/Odometry` of a state: pose (position, body → inertial attitude) in
