@@ -549,10 +549,8 @@ fn fly_phase(
     let d0 = derive(&mut sys, t0, y);
     st.attitude = d0.s.attitude;
     sink.print_point(&PrintPoint { vehicle: name, phase: phase.id, d: &d0 })?;
-    let mut held = Command::hold(0);
     if let Some(g) = phase.guidance.as_ref().filter(|g| g.at_phase_start) {
-        let out =
-            interrupt(env, vehicle, phase, g, InterruptKind::PhaseStart, &d0, &mut sys, &mut held, sink, summary)?;
+        let out = interrupt(env, vehicle, phase, g, InterruptKind::PhaseStart, &d0, &mut sys, sink, summary)?;
         if let Some(stop) = out {
             let fin = derive(&mut sys, t0, y);
             st.attitude = fin.s.attitude;
@@ -692,8 +690,7 @@ fn fly_phase(
             if next_interrupt == Some(tb) {
                 let g = phase.guidance.as_ref().expect("periodic interrupts come from a guidance config");
                 let d = d_end.as_ref().expect("derived at an interrupt time");
-                let out =
-                    interrupt(env, vehicle, phase, g, InterruptKind::Periodic, d, &mut sys, &mut held, sink, summary)?;
+                let out = interrupt(env, vehicle, phase, g, InterruptKind::Periodic, d, &mut sys, sink, summary)?;
                 k_interrupt += 1;
                 next_interrupt = every.map(|dt| t0 + dir * dt * k_interrupt as f64);
                 if let Some(stop) = out {
@@ -731,7 +728,6 @@ fn interrupt(
     kind: InterruptKind,
     d: &Derived,
     sys: &mut PointMass3Dof,
-    held: &mut Command,
     sink: &mut dyn Sink,
     summary: &mut RunSummary,
 ) -> Result<Option<PhaseStop>, RunError> {
@@ -809,7 +805,6 @@ fn interrupt(
     };
     sink.guidance(&query, Some(&command))?;
     apply_command(&command, d, sys);
-    *held = command.clone();
     match command.phase_request {
         PhaseRequest::None => Ok(None),
         PhaseRequest::EndPhase => {
