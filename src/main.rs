@@ -36,6 +36,8 @@ enum Command {
     Info(cli::bag::InfoArgs),
     /// Compare two recordings per vehicle and variable; --tol makes it a pass/fail check.
     Diff(cli::bag::DiffArgs),
+    /// Fly the NASA NESC atmospheric check cases 1–8 and compare with the reference envelope.
+    Nesc(cli::nesc::NescArgs),
 }
 
 fn main() {
@@ -47,6 +49,7 @@ fn main() {
         Command::Env(args) => cli::env::main(args),
         Command::Info(args) => cli::bag::info(args),
         Command::Diff(args) => cli::bag::diff(args),
+        Command::Nesc(args) => cli::nesc::main(args),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");

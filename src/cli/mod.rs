@@ -2,4 +2,5 @@
 
 pub mod bag;
 pub mod env;
+pub mod nesc;
 pub mod run;

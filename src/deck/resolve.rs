@@ -4,6 +4,8 @@
 use super::locate::locate;
 use super::schema::*;
 use super::{DeckError, Location};
+
+mod rigid_body;
 use crate::body::{CentralBody, Ellipsoid};
 use crate::env::ephemeris::Body;
 use crate::env::gravity::ZonalSet;
@@ -169,6 +171,7 @@ pub fn resolve(
     for (name, v) in &input.vehicle {
         vehicles.push(resolve_vehicle(&cx, name, v, &vehicle_names, &phases, &body)?);
     }
+    check_six_dof(&cx, &phases, &vehicles)?;
     let output = resolve_output(&cx, input.output.as_ref())?;
     Ok(Mission {
         name: input.mission.name.clone(),
@@ -327,7 +330,22 @@ fn resolve_vehicle(
         "must be in [0, mass_kg)",
     )?;
     let engines = resolve_engines(cx, name, v)?;
-    Ok(Vehicle { name: name.to_owned(), mass_kg, area_m2, cd, initial, first_phase, propellant_kg, engines })
+    let rigid_body = v
+        .rigid_body
+        .as_ref()
+        .map(|r| rigid_body::resolve_rigid_body(cx, name, r, mass_kg, propellant_kg))
+        .transpose()?;
+    Ok(Vehicle {
+        name: name.to_owned(),
+        mass_kg,
+        area_m2,
+        cd,
+        initial,
+        first_phase,
+        propellant_kg,
+        engines,
+        rigid_body,
+    })
 }
 
 fn deg(cx: &Ctx, path: &[&str], v: f64, lo: f64, hi: f64) -> Result<f64, DeckError> {
@@ -505,6 +523,7 @@ fn default_phase(vehicle: usize, engines: usize) -> Phase {
         steering: crate::steering::Steering::LaunchVertical,
         steering_text: "launch_vertical".into(),
         guidance: None,
+        six_dof: false,
     }
 }
 
@@ -602,9 +621,40 @@ fn resolve_phases(
     Ok(out)
 }
 
+/// A 6DOF phase needs its vehicle's rigid-body data and a first-order integrator.
+fn check_six_dof(cx: &Ctx, phases: &[Phase], vehicles: &[Vehicle]) -> Result<(), DeckError> {
+    for ph in phases.iter().filter(|p| p.six_dof) {
+        let key = ph.id.to_string();
+        let v = &vehicles[ph.vehicle];
+        if v.rigid_body.is_none() {
+            return Err(cx.invalid(
+                &["phase", &key, "dof"],
+                format!("a 6DOF phase needs [vehicle.{}.rigid_body] (inertia, initial attitude)", v.name),
+            ));
+        }
+        if ph.method == Method::GaussJackson8 {
+            return Err(cx.invalid(
+                &["phase", &key, "integrator"],
+                "gauss_jackson8 integrates second-order translational states only; a 6DOF phase needs a \
+                 first-order method (rkf78, dopri5, rk_gill, am4, improved_euler)",
+            ));
+        }
+    }
+    Ok(())
+}
+
 fn supersede(cx: &Ctx, key: &str, p: &PhaseInput, ph: &mut Phase, body: &CentralBody) -> Result<(), DeckError> {
     let path = |k: &'static str| ["phase", key, k];
     let positive = |k: &'static str, v: f64| cx.check(&path(k), v, |x| x > 0.0, "must be positive");
+    if let Some(d) = p.dof {
+        ph.six_dof = match d {
+            3 => false,
+            6 => true,
+            other => {
+                return Err(cx.invalid(&path("dof"), format!("dof = {other}: use 3 (point mass) or 6 (rigid body)")))
+            }
+        };
+    }
     if let Some(m) = &p.integrator {
         ph.method = m.parse::<Method>().map_err(|e| cx.invalid(&path("integrator"), e.to_string()))?;
     }

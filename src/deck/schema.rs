@@ -83,6 +83,48 @@ pub struct VehicleInput {
     #[serde(default)]
     pub engines: Vec<EngineInput>,
     pub initial: InitialInput,
+    /// Mass properties and initial rotation for 6DOF phases.
+    #[serde(default)]
+    pub rigid_body: Option<RigidBodyInput>,
+}
+
+/// `[vehicle.NAME.rigid_body]`: inertia about the c.g. in body axes (products with the
+/// `∫xy dm` sign), the c.g. relative to the moment reference point, the initial attitude
+/// relative to local NED and the initial body rates.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RigidBodyInput {
+    pub ixx_kg_m2: QuantityInput,
+    pub iyy_kg_m2: QuantityInput,
+    pub izz_kg_m2: QuantityInput,
+    pub ixy_kg_m2: Option<QuantityInput>,
+    pub ixz_kg_m2: Option<QuantityInput>,
+    pub iyz_kg_m2: Option<QuantityInput>,
+    pub cg_body_m: Option<[f64; 3]>,
+    /// Yaw, pitch, roll (3-2-1) relative to local geodetic North-East-Down, deg.
+    pub euler_ned_deg: Option<[f64; 3]>,
+    /// Initial body rates p, q, r, deg/s.
+    pub rates_deg_s: Option<[f64; 3]>,
+    /// "inertial" (default) or "earth".
+    pub rates_relative_to: Option<String>,
+    pub aero: Option<AeroMomentsInput>,
+}
+
+/// `aero = { span_m, chord_m, cl, cm, cn, clp_per_rad, … }`: moment coefficients about the
+/// moment reference point (the body origin).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AeroMomentsInput {
+    pub span_m: Option<f64>,
+    pub chord_m: Option<f64>,
+    pub cl: Option<QuantityInput>,
+    pub cm: Option<QuantityInput>,
+    pub cn: Option<QuantityInput>,
+    pub clp_per_rad: Option<f64>,
+    pub clr_per_rad: Option<f64>,
+    pub cmq_per_rad: Option<f64>,
+    pub cnp_per_rad: Option<f64>,
+    pub cnr_per_rad: Option<f64>,
 }
 
 /// A number or a table of variables.
@@ -225,6 +267,8 @@ pub struct PhaseInput {
     pub throttle: Option<PerEngine<f64>>,
     pub steering: Option<SteeringInput>,
     pub guidance: Option<GuidanceInput>,
+    /// Degrees of freedom: 3 (point mass, attitude from steering) or 6 (rigid body).
+    pub dof: Option<u8>,
 }
 
 /// `guidance = { every_s = 1.0, at_phase_start = true, timeout_s = 5.0, on_timeout = "abort" }`;

@@ -35,6 +35,9 @@ pub enum DynamicsError {
     /// A table (wind, atmosphere) could not be built.
     #[error("table")]
     Table(#[from] TableError),
+    /// The mass properties of a 6DOF phase are not physical.
+    #[error("mass properties")]
+    Inertia(#[from] crate::dynamics::rigid_body::InertiaError),
     /// A wind table gave a non-finite value (altitude outside the table?).
     #[error("wind table gave a non-finite value at altitude {alt_m} m")]
     Wind {

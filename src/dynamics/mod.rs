@@ -8,6 +8,8 @@
 mod forces;
 mod point_mass;
 pub mod rigid_body;
+pub mod six_dof;
 
 pub use forces::{build_forces, CentralGravity, DynamicsError, Forces, RunContext, ThirdBody};
 pub use point_mass::{PointMass3Dof, Propulsion};
+pub use six_dof::{Flight, RigidBody};

@@ -53,19 +53,23 @@ pub struct PointMass3Dof<'a> {
     pub t_phase_start_s: f64,
     /// First model error met inside the right-hand side (reported after the step).
     pub fault: Option<DynamicsError>,
+    /// Attitude body → integration frame imposed by a 6DOF state; `None`: the steering law.
+    pub attitude_state: Option<UnitQuaternion<f64>>,
 }
 
 /// What the right-hand side computes at one instant, shared by `rhs` and `sample`.
-struct Eval {
-    accel_m_s2: Vector3<f64>,
-    grav_m_s2: Vector3<f64>,
-    drag_m_s2: Vector3<f64>,
-    thrust_inertial_n: Vector3<f64>,
-    thrust_n: f64,
-    mass_flow_kg_s: f64,
-    attitude: UnitQuaternion<f64>,
-    air: Air,
-    v_air_m_s: Vector3<f64>,
+pub(crate) struct Eval {
+    pub(crate) accel_m_s2: Vector3<f64>,
+    pub(crate) grav_m_s2: Vector3<f64>,
+    pub(crate) drag_m_s2: Vector3<f64>,
+    pub(crate) thrust_inertial_n: Vector3<f64>,
+    /// Moment of the engines' thrust about the body origin, body axes, N·m.
+    pub(crate) thrust_moment_origin_body_nm: Vector3<f64>,
+    pub(crate) thrust_n: f64,
+    pub(crate) mass_flow_kg_s: f64,
+    pub(crate) attitude: UnitQuaternion<f64>,
+    pub(crate) air: Air,
+    pub(crate) v_air_m_s: Vector3<f64>,
 }
 
 impl<'a> PointMass3Dof<'a> {
@@ -89,6 +93,7 @@ impl<'a> PointMass3Dof<'a> {
             propellant_start_kg: 0.0,
             t_phase_start_s: 0.0,
             fault: None,
+            attitude_state: None,
         }
     }
 
@@ -121,7 +126,7 @@ impl<'a> PointMass3Dof<'a> {
     }
 
     #[inline]
-    fn evaluate(&mut self, t: f64, y: &[f64], need_air: bool) -> Eval {
+    pub(crate) fn evaluate(&mut self, t: f64, y: &[f64], need_air: bool) -> Eval {
         let r = Vector3::new(y[0], y[1], y[2]);
         let v = Vector3::new(y[3], y[4], y[5]);
         let mass = self.mass_of(y);
@@ -195,6 +200,7 @@ impl<'a> PointMass3Dof<'a> {
         let mut thrust_inertial = Vector3::zeros();
         let mut thrust_n = 0.0;
         let mut mass_flow = 0.0;
+        let mut thrust_moment = Vector3::zeros();
         if let Some(p) = &self.prop {
             let input = SteeringInput {
                 dt_s: t - p.start_t_s,
@@ -205,7 +211,10 @@ impl<'a> PointMass3Dof<'a> {
                 start: &p.start_attitude,
                 pole: &Vector3::z(),
             };
-            attitude = p.steering.attitude(&input, &mut lookup);
+            attitude = match self.attitude_state {
+                Some(q) => q,
+                None => p.steering.attitude(&input, &mut lookup),
+            };
             if p.config.any_on() {
                 let mut f_body = Vector3::zeros();
                 for (i, e) in p.engines.iter().enumerate() {
@@ -214,11 +223,14 @@ impl<'a> PointMass3Dof<'a> {
                     }
                     let out = e.output(p.config.throttle[i], air.pressure_pa, &mut lookup);
                     f_body += out.force_body_n;
+                    thrust_moment += e.location_body_m.cross(&out.force_body_n);
                     thrust_n += out.thrust_n;
                     mass_flow += out.mass_flow_kg_s;
                 }
                 thrust_inertial = attitude * f_body;
             }
+        } else if let Some(q) = self.attitude_state {
+            attitude = q;
         } else if v_air.norm() > 0.0 {
             attitude = crate::steering::attitude_from_x(&v_air.normalize(), &r.normalize(), &Vector3::z());
         }
@@ -227,6 +239,7 @@ impl<'a> PointMass3Dof<'a> {
             grav_m_s2: grav,
             drag_m_s2: drag,
             thrust_inertial_n: thrust_inertial,
+            thrust_moment_origin_body_nm: thrust_moment,
             thrust_n,
             mass_flow_kg_s: mass_flow,
             attitude,
@@ -266,6 +279,8 @@ impl<'a> PointMass3Dof<'a> {
             attitude: e.attitude,
             alpha_rad,
             sensed_accel_body_m_s2: e.attitude.inverse() * sensed_inertial,
+            v_air_body_m_s: e.attitude.inverse() * e.v_air_m_s,
+            aero_force_body_n: e.attitude.inverse() * (e.drag_m_s2 * mass),
             ..Sample::kinematic(t_s, t_phase_start_s, r, v, mass)
         }
     }

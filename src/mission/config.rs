@@ -80,6 +80,9 @@ pub struct Vehicle {
     /// Engines, in deck order.
     #[serde(skip)]
     pub engines: Vec<crate::vehicle::Engine>,
+    /// Rigid-body data for 6DOF phases (`None`: the vehicle flies 3DOF only).
+    #[serde(skip)]
+    pub rigid_body: Option<crate::dynamics::six_dof::config::RigidBodyConfig>,
 }
 
 /// Output requests.

@@ -6,7 +6,8 @@ use super::{initial_state, Mission};
 use crate::cosim::{
     AttitudeCommand, Command, GuidanceLink, GuidanceQuery, InterruptKind, LinkAnswer, PhaseRequest, TimeoutPolicy,
 };
-use crate::dynamics::{build_forces, DynamicsError, PointMass3Dof, Propulsion, RunContext};
+use crate::dynamics::six_dof::{set_rotation, DIM_6DOF};
+use crate::dynamics::{build_forces, DynamicsError, Flight, PointMass3Dof, Propulsion, RigidBody, RunContext};
 use crate::integrate::{IntegrateError, Integrator, StepOutcome};
 use crate::phase::locate::illinois;
 use crate::phase::{Criterion, MassChange, Phase};
@@ -318,6 +319,8 @@ struct FlightState {
     propellant: f64,
     /// Attitude at the end of the last phase, body → integration frame.
     attitude: UnitQuaternion<f64>,
+    /// Body rates relative to inertial space at the end of the last phase, body axes, rad/s.
+    omega_body_rad_s: Vector3<f64>,
     /// The vehicle's launch frame.
     launch: LaunchFrame,
     /// Everything derived at the end of the last phase flown.
@@ -351,9 +354,14 @@ fn fly(
         mass: vehicle.mass_kg,
         propellant: vehicle.propellant_kg,
         attitude: crate::steering::attitude_from_x(&launch.up, &-launch.downrange, &launch.crossrange()),
+        omega_body_rad_s: Vector3::zeros(),
         launch,
         end: None,
     };
+    if let Some(rb) = &vehicle.rigid_body {
+        (st.attitude, st.omega_body_rad_s) =
+            super::initial::initial_rotation(&rb.initial, &mission.body, t0, &r0, st.attitude);
+    }
     let mut phase_id = vehicle.first_phase;
     let mut changes = 0u32;
     let mut repeats: Vec<RepeatFrame> = Vec::new();
@@ -510,10 +518,10 @@ fn fly_phase(
         |t_s: f64, source: IntegrateError| RunError::Numerical { vehicle: name.into(), phase: phase.id, t_s, source };
     let mission = env.mission;
     let forces = build_forces(&phase.forces, &mission.body).map_err(|e| model_err(t0, e))?;
-    let mut sys = PointMass3Dof::new(&mission.body, &forces, env.ctx, st.mass, &vehicle.cd, vehicle.area_m2);
-    sys.t_phase_start_s = t0;
-    sys.propellant_start_kg = st.propellant;
-    sys.prop = Some(Propulsion {
+    let mut tr = PointMass3Dof::new(&mission.body, &forces, env.ctx, st.mass, &vehicle.cd, vehicle.area_m2);
+    tr.t_phase_start_s = t0;
+    tr.propellant_start_kg = st.propellant;
+    tr.prop = Some(Propulsion {
         engines: &vehicle.engines,
         config: phase.propulsion.clone(),
         steering: phase.steering.clone(),
@@ -521,22 +529,37 @@ fn fly_phase(
         start_attitude: st.attitude,
         start_t_s: t0,
     });
+    let rigid = match (phase.six_dof, &vehicle.rigid_body) {
+        (true, Some(cfg)) => Some(RigidBody::new(cfg, st.mass).map_err(|e| model_err(t0, e.into()))?),
+        _ => None,
+    };
+    let mut sys = Flight { tr, rigid };
     let guided_engines = phase.guidance.is_some() && !vehicle.engines.is_empty();
-    let dim = if guided_engines { 7 } else { sys.dim() };
-    let mut y = [0.0; 7];
+    let carries_mass = guided_engines || sys.tr.powered();
+    let dim = if phase.six_dof {
+        DIM_6DOF
+    } else if guided_engines {
+        7
+    } else {
+        sys.dim()
+    };
+    let mut y = [0.0; DIM_6DOF];
     y[..6].copy_from_slice(&st.rv);
     y[6] = st.mass;
+    if phase.six_dof {
+        set_rotation(&mut y, &st.attitude, &st.omega_body_rad_s);
+    }
     let y = &mut y[..dim];
-    let derive = |sys: &mut PointMass3Dof, tt: f64, yy: &[f64]| Derived::new(&sys.sample(tt, t0, yy), &mission.body);
+    let derive = |sys: &mut Flight, tt: f64, yy: &[f64]| Derived::new(&sys.sample(tt, t0, yy), &mission.body);
     // The phase's criteria, plus burn-out when engines burn.
     let mut criteria = phase.criteria.clone();
     let mut texts = phase.criteria_text.clone();
-    if dim == 7 {
+    if carries_mass {
         criteria.push(Criterion { var: Var::Propellant, op: crate::phase::CrossOp::Reach, value: 0.0 });
         texts.push("propellant_kg reach 0 kg (burn-out)".into());
     }
     let fired_text = |idx: Vec<usize>| idx.into_iter().map(|i| texts[i].clone()).collect::<Vec<_>>();
-    let finish = |st: &mut FlightState, sys: &mut PointMass3Dof, t_end: f64, y_end: &[f64]| {
+    let finish = |st: &mut FlightState, sys: &mut Flight, t_end: f64, y_end: &[f64]| {
         let s = sys.sample(t_end, t0, y_end);
         st.end = Some(Derived::new(&s, &mission.body));
         st.t = t_end;
@@ -544,6 +567,7 @@ fn fly_phase(
         st.mass = s.mass_kg;
         st.propellant = s.propellant_kg;
         st.attitude = s.attitude;
+        st.omega_body_rad_s = s.omega_body_rad_s;
     };
 
     let d0 = derive(&mut sys, t0, y);
@@ -582,7 +606,7 @@ fn fly_phase(
     let every = phase.guidance.as_ref().and_then(|g| g.every_s);
     let mut next_interrupt = every.map(|dt| t0 + dir * dt);
     let mut k_interrupt = 1u64;
-    let mut buf = [0.0; 7];
+    let mut buf = [0.0; DIM_6DOF];
     let buf = &mut buf[..dim];
     let horizon = dir * f64::MAX;
     loop {
@@ -601,7 +625,7 @@ fn fly_phase(
             return Err(RunError::Cancelled { vehicle: name.into(), phase: phase.id, t_s: integ.t() });
         }
         let outcome = integ.step(&mut sys, t_limit).map_err(|e| num_err(integ.t(), e))?;
-        if let Some(e) = sys.fault.take() {
+        if let Some(e) = sys.tr.fault.take() {
             return Err(model_err(integ.t(), e));
         }
         let (ta, tb) = (integ.t_prev(), integ.t());
@@ -699,8 +723,14 @@ fn fly_phase(
                     return Ok(stop);
                 }
                 // A command changes the right-hand side: restart (multistep methods rebuild).
-                let mut yy = [0.0; 7];
+                let mut yy = [0.0; DIM_6DOF];
                 yy[..dim].copy_from_slice(integ.y());
+                if phase.six_dof {
+                    // Project the quaternion back onto the unit sphere at the restart.
+                    let q = crate::dynamics::six_dof::state_attitude(&yy);
+                    let w = crate::dynamics::six_dof::state_rates(&yy);
+                    set_rotation(&mut yy, &q, &w);
+                }
                 integ.start(&mut sys, tb, &yy[..dim]).map_err(|e| num_err(tb, e))?;
                 let d_now = derive(&mut sys, tb, &yy[..dim]);
                 for (g, c) in g_prev.iter_mut().zip(&criteria) {
@@ -727,7 +757,7 @@ fn interrupt(
     g: &crate::phase::GuidanceConfig,
     kind: InterruptKind,
     d: &Derived,
-    sys: &mut PointMass3Dof,
+    sys: &mut Flight,
     sink: &mut dyn Sink,
     summary: &mut RunSummary,
 ) -> Result<Option<PhaseStop>, RunError> {
@@ -743,7 +773,7 @@ fn interrupt(
         phase: phase.id,
         state: d,
         attitude: d.s.attitude,
-        body_rates_rad_s: nalgebra::Vector3::zeros(),
+        body_rates_rad_s: d.s.omega_body_rad_s,
         sensed_accel_body_m_s2: d.s.sensed_accel_body_m_s2,
     };
     let answer = env.link.borrow_mut().exchange(&query, g.timeout_s)?;
@@ -819,8 +849,8 @@ fn interrupt(
 }
 
 /// Apply a validated command to the phase's propulsion and steering; it holds until the next.
-fn apply_command(c: &Command, d: &Derived, sys: &mut PointMass3Dof) {
-    let Some(p) = sys.prop.as_mut() else { return };
+fn apply_command(c: &Command, d: &Derived, sys: &mut Flight) {
+    let Some(p) = sys.tr.prop.as_mut() else { return };
     match c.attitude {
         AttitudeCommand::Hold => {}
         AttitudeCommand::Quaternion(q) => p.steering = Steering::Fixed(q),
@@ -849,13 +879,13 @@ fn finish_step(summary: &mut RunSummary, integ: &Integrator) {
 /// method's own interpolating polynomial for multistep methods).
 fn locate_crossing(
     integ: &mut Integrator,
-    sys: &mut PointMass3Dof,
+    sys: &mut Flight,
     c: &Criterion,
     tol: f64,
     (a, ga, b, gb): (f64, f64, f64, f64),
-    derive: &impl Fn(&mut PointMass3Dof, f64, &[f64]) -> Derived,
+    derive: &impl Fn(&mut Flight, f64, &[f64]) -> Derived,
 ) -> Result<f64, IntegrateError> {
-    let mut buf = [0.0; 7];
+    let mut buf = [0.0; DIM_6DOF];
     let dim = integ.dim();
     let buf = &mut buf[..dim];
     let (t_prev, t_end) = (integ.t_prev(), integ.t());

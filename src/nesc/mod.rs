@@ -12,13 +12,14 @@
 //! The data directory is a run-time parameter: [`data_dir`] reads `MATS_NESC_DIR`, default
 //! `<crate>/tests/reference/nesc`. Only the `Atmos_NN_*/*.csv` files are read.
 //!
-//! What this is not: it does not run the cases (the engine and the decks do), and it knows
-//! nothing of the models; it compares altitude, latitude, longitude, NED velocity, Euler
+//! [`run_case`] flies a case's deck (`launch_configs/nesc/atmos_NN.toml`) with the engine and
+//! compares it; the module knows nothing of the models itself. It compares altitude, latitude, longitude, NED velocity, Euler
 //! angles and body rates, not the other columns of the files (atmosphere, forces, Mach).
 
 pub mod cases;
 mod compare;
 mod envelope;
+mod fly;
 mod report;
 mod run;
 #[cfg(test)]
@@ -28,6 +29,7 @@ use std::path::{Path, PathBuf};
 
 pub use compare::{compare, Candidate, CandidateSample, ColumnStats, ColumnStatus, Comparison, Tolerances, Worst};
 pub use envelope::{Envelope, EnvelopeColumn, Quantity};
+pub use fly::{deck_path, default_deck_dir, fly, run_case, CaseResult};
 pub use report::report;
 pub use run::{load_case_runs, SimRun};
 
@@ -176,6 +178,12 @@ pub enum NescError {
         /// Number of values.
         found: usize,
     },
+    /// A check-case deck could not be loaded.
+    #[error("check-case deck")]
+    Deck(#[source] Box<crate::deck::DeckError>),
+    /// A check-case deck failed to run.
+    #[error("check-case run")]
+    Run(#[source] Box<crate::mission::RunError>),
     /// A NaN or infinite candidate value.
     #[error("candidate {quantity} not finite at sample {index}: {value}")]
     NotFinite {

@@ -212,4 +212,6 @@ pub struct Phase {
     pub steering_text: String,
     /// Guidance interrupts.
     pub guidance: Option<GuidanceConfig>,
+    /// Whether the phase integrates the rigid-body rotation (6DOF) instead of steering (3DOF).
+    pub six_dof: bool,
 }

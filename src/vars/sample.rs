@@ -3,6 +3,7 @@
 
 use super::elements::{self, Elements};
 use crate::body::CentralBody;
+use crate::dynamics::rigid_body::{euler_321_from_dcm, Euler321};
 use crate::frame::geodetic::{body_fixed_to_geodetic, Geodetic};
 use crate::frame::ned_from_earth_fixed;
 use nalgebra::Vector3;
@@ -53,6 +54,14 @@ pub struct Sample {
     pub alpha_rad: f64,
     /// Sensed (non-gravitational) acceleration in body axes, as an IMU measures it, m/s².
     pub sensed_accel_body_m_s2: Vector3<f64>,
+    /// Body angular velocity relative to inertial space, body axes, rad/s (6DOF; 0 in 3DOF).
+    pub omega_body_rad_s: Vector3<f64>,
+    /// Air-relative velocity (co-rotating air plus wind) in body axes, m/s.
+    pub v_air_body_m_s: Vector3<f64>,
+    /// Aerodynamic force in body axes, N.
+    pub aero_force_body_n: Vector3<f64>,
+    /// Aerodynamic moment about the c.g. in body axes, N·m (6DOF; 0 in 3DOF).
+    pub aero_moment_body_nm: Vector3<f64>,
 }
 
 impl Sample {
@@ -74,6 +83,10 @@ impl Sample {
             attitude: nalgebra::UnitQuaternion::identity(),
             alpha_rad: 0.0,
             sensed_accel_body_m_s2: Vector3::zeros(),
+            omega_body_rad_s: Vector3::zeros(),
+            v_air_body_m_s: Vector3::zeros(),
+            aero_force_body_n: Vector3::zeros(),
+            aero_moment_body_nm: Vector3::zeros(),
         }
     }
 
@@ -126,6 +139,10 @@ pub struct Derived {
     pub energy_j_kg: f64,
     /// Specific angular momentum magnitude, m²/s.
     pub h_m2_s: f64,
+    /// 3-2-1 Euler angles of the body relative to local geodetic North-East-Down, rad.
+    pub euler_ned: Euler321,
+    /// Body angular velocity relative to the rotating central body, body axes, rad/s.
+    pub omega_body_wrt_body_rad_s: Vector3<f64>,
 }
 
 impl Derived {
@@ -155,6 +172,9 @@ impl Derived {
         let apo_alt_m = if bound { el.sma_m * (1.0 + el.ecc) - body.ellipsoid.a_m } else { f64::INFINITY };
         let h2 = r.cross(&v).norm_squared();
         let peri_radius = h2 / (mu * (1.0 + el.ecc));
+        let inertial_to_bf = body.rotation.inertial_to_body(s.t_s);
+        let euler_ned = euler_321_from_dcm(&(ned * inertial_to_bf * s.attitude.to_rotation_matrix().matrix()));
+        let omega_body_wrt_body_rad_s = s.omega_body_rad_s - s.attitude.inverse() * body.rotation.omega_rad_s();
         let period_s = if bound { std::f64::consts::TAU * (el.sma_m.powi(3) / mu).sqrt() } else { f64::INFINITY };
         Derived {
             s: *s,
@@ -175,6 +195,8 @@ impl Derived {
             period_s,
             energy_j_kg: energy,
             h_m2_s: r.cross(&v).norm(),
+            euler_ned,
+            omega_body_wrt_body_rad_s,
         }
     }
 }

@@ -87,4 +87,21 @@ symbol_table! {
     Alpha => "alpha_deg", "deg", "total angle of attack: body x axis to the air-relative velocity", |d| d.s.alpha_rad.to_degrees();
     SensedAccel => "sensed_accel_m_s2", "m/s²", "magnitude of the sensed (non-gravitational) acceleration", |d| d.s.sensed_accel_body_m_s2.norm();
     AxialAccelG => "axial_accel_g", "g0", "sensed acceleration along body x in standard gravities", |d| d.s.sensed_accel_body_m_s2.x / crate::constants::G0_M_S2;
+    Yaw => "yaw_deg", "deg", "3-2-1 yaw (heading) of the body relative to local geodetic NED, (−180, 180]", |d| d.euler_ned.yaw_rad.to_degrees();
+    Pitch => "pitch_deg", "deg", "3-2-1 pitch of the body relative to local geodetic NED, [−90, 90]", |d| d.euler_ned.pitch_rad.to_degrees();
+    Roll => "roll_deg", "deg", "3-2-1 roll (bank) of the body relative to local geodetic NED, (−180, 180]", |d| d.euler_ned.roll_rad.to_degrees();
+    RollRate => "p_deg_s", "deg/s", "body roll rate p relative to inertial space (6DOF; 0 in 3DOF)", |d| d.s.omega_body_rad_s.x.to_degrees();
+    PitchRate => "q_deg_s", "deg/s", "body pitch rate q relative to inertial space (6DOF; 0 in 3DOF)", |d| d.s.omega_body_rad_s.y.to_degrees();
+    YawRate => "r_deg_s", "deg/s", "body yaw rate r relative to inertial space (6DOF; 0 in 3DOF)", |d| d.s.omega_body_rad_s.z.to_degrees();
+    RollRateRel => "p_rel_deg_s", "deg/s", "body roll rate relative to the rotating central body", |d| d.omega_body_wrt_body_rad_s.x.to_degrees();
+    PitchRateRel => "q_rel_deg_s", "deg/s", "body pitch rate relative to the rotating central body", |d| d.omega_body_wrt_body_rad_s.y.to_degrees();
+    YawRateRel => "r_rel_deg_s", "deg/s", "body yaw rate relative to the rotating central body", |d| d.omega_body_wrt_body_rad_s.z.to_degrees();
+    Aoa => "aoa_deg", "deg", "angle of attack atan2(w, u) of the air-relative velocity in body axes", |d| d.s.v_air_body_m_s.z.atan2(d.s.v_air_body_m_s.x).to_degrees();
+    Beta => "beta_deg", "deg", "sideslip asin(v / V) of the air-relative velocity in body axes (0 without airspeed)", |d| { let v = d.s.v_air_body_m_s; if d.s.airspeed_m_s > 0.0 { (v.y / d.s.airspeed_m_s).clamp(-1.0, 1.0).asin().to_degrees() } else { 0.0 } };
+    AeroFx => "fx_aero_n", "N", "aerodynamic force along body x", |d| d.s.aero_force_body_n.x;
+    AeroFy => "fy_aero_n", "N", "aerodynamic force along body y", |d| d.s.aero_force_body_n.y;
+    AeroFz => "fz_aero_n", "N", "aerodynamic force along body z", |d| d.s.aero_force_body_n.z;
+    AeroL => "l_aero_nm", "N·m", "aerodynamic rolling moment about the c.g., body x (6DOF)", |d| d.s.aero_moment_body_nm.x;
+    AeroM => "m_aero_nm", "N·m", "aerodynamic pitching moment about the c.g., body y (6DOF)", |d| d.s.aero_moment_body_nm.y;
+    AeroN => "n_aero_nm", "N·m", "aerodynamic yawing moment about the c.g., body z (6DOF)", |d| d.s.aero_moment_body_nm.z;
 }

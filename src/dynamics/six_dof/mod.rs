@@ -1,0 +1,240 @@
+//! Six-degree-of-freedom rigid-body flight: the point-mass translational model of
+//! [`PointMass3Dof`] with the attitude and body rates as state instead of a steering law.
+//!
+//! [`Flight`] is what the sequencer integrates: a 3DOF phase uses its translational part
+//! alone; a 6DOF phase adds [`RigidBody`]. The 6DOF state is
+//! `[r (3, m), v (3, m/s), m (kg), q (4: w, x, y, z, body → integration frame), ω (3, rad/s)]`
+//! with ω the body rate relative to inertial space in body axes. The integration frame is
+//! inertial, so Euler's equations `ω̇ = I⁻¹ (M − ω × I ω − İ ω)` hold as written: the rotating
+//! Earth enters only through the air-relative velocity (aerodynamics) and the outputs relative
+//! to the Earth (Euler angles from local NED, Earth-relative rates), never as a fictitious
+//! moment. Forces act at the c.g.; aerodynamic moments are taken about the moment reference
+//! point (the body origin) and transferred to the c.g.; each engine's thrust makes a moment
+//! about the c.g. from its location.
+//!
+//! The quaternion is integrated without a correction term (see [`super::rigid_body`]): every
+//! model reads the attitude as `q/|q|`, and the sequencer renormalises the stored state at each
+//! phase start and guidance interrupt, so the norm's drift at the integrator's tolerance never
+//! accumulates into the attitude.
+//!
+//! What this is not: a flight-control system (guidance attitude commands act on 3DOF phases;
+//! in a 6DOF phase the attitude follows the moments) nor a flexible or slosh model.
+
+pub mod config;
+
+use super::point_mass::Eval;
+use super::rigid_body::{angular_acceleration, quat_derivative, InertiaError, MassProperties};
+use super::PointMass3Dof;
+use crate::integrate::OdeSystem;
+use crate::vars::{Sample, Var};
+use config::RigidBodyConfig;
+use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
+
+/// Length of the 6DOF state vector.
+pub const DIM_6DOF: usize = 14;
+/// Index of the mass in the state.
+const MASS: usize = 6;
+/// Index of the quaternion's scalar part in the state.
+const QUAT: usize = 7;
+/// Index of the body rate p in the state.
+const OMEGA: usize = 11;
+/// Time step of the central difference that gives İ from inertia tables, s.
+const INERTIA_RATE_STEP_S: f64 = 1e-3;
+
+/// The rotational part of a 6DOF phase.
+pub struct RigidBody<'a> {
+    /// Mass properties and aerodynamic moment data of the vehicle.
+    pub cfg: &'a RigidBodyConfig,
+    /// Constant mass properties (when every inertia component is constant).
+    fixed: Option<MassProperties>,
+}
+
+impl<'a> RigidBody<'a> {
+    /// The rotational model of `cfg`; constant inertia is inverted here once.
+    pub fn new(cfg: &'a RigidBodyConfig, mass_kg: f64) -> Result<Self, InertiaError> {
+        let fixed = if cfg.inertia.is_constant() {
+            Some(MassProperties::new(mass_kg, cfg.inertia.tensor(&mut |_| 0.0), cfg.cg_body_m)?)
+        } else {
+            None
+        };
+        Ok(RigidBody { cfg, fixed })
+    }
+}
+
+/// Forces and moments of one 6DOF evaluation, body axes.
+struct Moments {
+    /// Aerodynamic force, N.
+    aero_force_body_n: Vector3<f64>,
+    /// Aerodynamic moment about the c.g., N·m.
+    aero_moment_cg_nm: Vector3<f64>,
+    /// Total moment about the c.g. (aerodynamics and thrust), N·m.
+    total_cg_nm: Vector3<f64>,
+}
+
+/// The equations a phase integrates: translational always, rotational in 6DOF phases.
+pub struct Flight<'a> {
+    /// Translational model (forces, propulsion, steering in 3DOF).
+    pub tr: PointMass3Dof<'a>,
+    /// Rotational model; `Some` in a 6DOF phase.
+    pub rigid: Option<RigidBody<'a>>,
+}
+
+/// The attitude of a 6DOF state vector (normalised), body → integration frame.
+#[inline]
+pub fn state_attitude(y: &[f64]) -> UnitQuaternion<f64> {
+    UnitQuaternion::from_quaternion(Quaternion::new(y[QUAT], y[QUAT + 1], y[QUAT + 2], y[QUAT + 3]))
+}
+
+/// Write the rotational part (attitude body → integration frame, body rates rad/s relative to
+/// inertial space) into a 6DOF state vector.
+pub fn set_rotation(y: &mut [f64], q: &UnitQuaternion<f64>, omega_body_rad_s: &Vector3<f64>) {
+    y[QUAT] = q.w;
+    y[QUAT + 1] = q.i;
+    y[QUAT + 2] = q.j;
+    y[QUAT + 3] = q.k;
+    y[OMEGA..OMEGA + 3].copy_from_slice(omega_body_rad_s.as_slice());
+}
+
+/// Body rates of a 6DOF state vector, rad/s.
+#[inline]
+pub fn state_rates(y: &[f64]) -> Vector3<f64> {
+    Vector3::new(y[OMEGA], y[OMEGA + 1], y[OMEGA + 2])
+}
+
+impl<'a> Flight<'a> {
+    /// Dimension of the state vector: 14 in 6DOF, else that of the translational model.
+    pub fn dim(&self) -> usize {
+        if self.rigid.is_some() {
+            DIM_6DOF
+        } else {
+            self.tr.dim()
+        }
+    }
+
+    /// The sample (state plus model outputs) at `t_s` for state `y`.
+    pub fn sample(&mut self, t_s: f64, t_phase_start_s: f64, y: &[f64]) -> Sample {
+        if self.rigid.is_none() {
+            return self.tr.sample(t_s, t_phase_start_s, y);
+        }
+        let q = state_attitude(y);
+        self.tr.attitude_state = Some(q);
+        let mut s = self.tr.sample(t_s, t_phase_start_s, &y[..MASS + 1]);
+        let fault = self.tr.fault.take();
+        let e = self.tr.evaluate(t_s, &y[..MASS + 1], true);
+        let omega = state_rates(y);
+        if let Some(m) = self.moments(t_s, y[MASS], &omega, &e) {
+            s.aero_force_body_n = m.aero_force_body_n;
+            s.aero_moment_body_nm = m.aero_moment_cg_nm;
+        }
+        self.tr.fault = fault;
+        s.omega_body_rad_s = omega;
+        s
+    }
+
+    /// Aerodynamic and thrust moments about the c.g. (`None` outside 6DOF).
+    #[inline]
+    fn moments(&self, t: f64, mass: f64, omega: &Vector3<f64>, e: &Eval) -> Option<Moments> {
+        let rb = self.rigid.as_ref()?;
+        let cfg = rb.cfg;
+        let inv = e.attitude.inverse();
+        let v_air_body = inv * e.v_air_m_s;
+        let aero_force_body_n = inv * (e.drag_m_s2 * mass);
+        let airspeed = v_air_body.norm();
+        let qbar = 0.5 * e.air.density_kg_m3 * airspeed * airspeed;
+        let mut m_ref = Vector3::zeros();
+        let a = &cfg.aero;
+        if qbar > 0.0 && a.any() {
+            let mach = if e.air.speed_of_sound_m_s > 0.0 { airspeed / e.air.speed_of_sound_m_s } else { 0.0 };
+            let t0 = self.tr.t_phase_start_s;
+            let mut lookup = |var: Var| -> f64 {
+                match var {
+                    Var::TimeS => t,
+                    Var::PhaseTimeS => t - t0,
+                    Var::Mass => mass,
+                    Var::Mach => mach,
+                    Var::Airspeed => airspeed,
+                    Var::DynPressure => qbar,
+                    Var::Aoa => v_air_body.z.atan2(v_air_body.x).to_degrees(),
+                    Var::Alpha => v_air_body.yz().norm().atan2(v_air_body.x).to_degrees(),
+                    Var::Beta => (v_air_body.y / airspeed).clamp(-1.0, 1.0).asin().to_degrees(),
+                    Var::RollRate => omega.x.to_degrees(),
+                    Var::PitchRate => omega.y.to_degrees(),
+                    Var::YawRate => omega.z.to_degrees(),
+                    _ => f64::NAN,
+                }
+            };
+            let s_ref = self.tr.area_m2;
+            let (b, c) = (a.span_m, a.chord_m);
+            let (hb, hc) = (b / (2.0 * airspeed), c / (2.0 * airspeed));
+            let (p, q, r) = (omega.x, omega.y, omega.z);
+            let cl = a.cl.value(&mut lookup) + a.clp_per_rad * p * hb + a.clr_per_rad * r * hb;
+            let cm = a.cm.value(&mut lookup) + a.cmq_per_rad * q * hc;
+            let cn = a.cn.value(&mut lookup) + a.cnp_per_rad * p * hb + a.cnr_per_rad * r * hb;
+            m_ref = Vector3::new(b * cl, c * cm, b * cn) * (qbar * s_ref);
+        }
+        let cg = cfg.cg_body_m;
+        // M_cg = M_ref + (r_ref − r_cg) × F with the reference point at the body origin.
+        let aero_moment_cg_nm = m_ref - cg.cross(&aero_force_body_n);
+        let thrust_body = inv * e.thrust_inertial_n;
+        let thrust_cg = e.thrust_moment_origin_body_nm - cg.cross(&thrust_body);
+        Some(Moments { aero_force_body_n, aero_moment_cg_nm, total_cg_nm: aero_moment_cg_nm + thrust_cg })
+    }
+
+    /// Mass properties from the inertia tables at time `t`, mass `mass` and mass flow `mdot`
+    /// (kg/s), with İ by the chain rule through a central difference.
+    fn mass_properties(&self, rb: &RigidBody, t: f64, mass: f64, mdot: f64) -> Result<MassProperties, InertiaError> {
+        let t0 = self.tr.t_phase_start_s;
+        let p0 = self.tr.propellant_start_kg - (self.tr.mass_kg - mass);
+        let at = |dt: f64| {
+            rb.cfg.inertia.tensor(&mut |var: Var| match var {
+                Var::TimeS => t + dt,
+                Var::PhaseTimeS => t + dt - t0,
+                Var::Mass => mass - mdot * dt,
+                Var::Propellant => p0 - mdot * dt,
+                _ => f64::NAN,
+            })
+        };
+        let h = INERTIA_RATE_STEP_S;
+        let rate: Matrix3<f64> = (at(h) - at(-h)) / (2.0 * h);
+        MassProperties::new(mass, at(0.0), rb.cfg.cg_body_m)?.with_inertia_rate(rate)
+    }
+}
+
+impl OdeSystem for Flight<'_> {
+    #[inline]
+    fn rhs(&mut self, t: f64, y: &[f64], dydt: &mut [f64]) {
+        let Some(rb) = &self.rigid else {
+            self.tr.rhs(t, y, dydt);
+            return;
+        };
+        let q = state_attitude(y);
+        self.tr.attitude_state = Some(q);
+        let need_air = rb.cfg.aero.any();
+        let e = self.tr.evaluate(t, &y[..MASS + 1], need_air);
+        dydt[..3].copy_from_slice(&y[3..6]);
+        dydt[3] = e.accel_m_s2.x;
+        dydt[4] = e.accel_m_s2.y;
+        dydt[5] = e.accel_m_s2.z;
+        dydt[MASS] = -e.mass_flow_kg_s;
+        let omega = state_rates(y);
+        let moments = self.moments(t, y[MASS], &omega, &e).expect("6DOF phase");
+        let rb = self.rigid.as_ref().expect("6DOF phase");
+        let w_dot = match &rb.fixed {
+            Some(mp) => angular_acceleration(&omega, &moments.total_cg_nm, mp),
+            None => match self.mass_properties(rb, t, y[MASS], e.mass_flow_kg_s) {
+                Ok(mp) => angular_acceleration(&omega, &moments.total_cg_nm, &mp),
+                Err(err) => {
+                    if self.tr.fault.is_none() {
+                        self.tr.fault = Some(err.into());
+                    }
+                    Vector3::zeros()
+                }
+            },
+        };
+        let q_raw = [y[QUAT], y[QUAT + 1], y[QUAT + 2], y[QUAT + 3]];
+        let mut q_dot = [0.0; 4];
+        quat_derivative(&q_raw, &[omega.x, omega.y, omega.z], &mut q_dot);
+        dydt[QUAT..QUAT + 4].copy_from_slice(&q_dot);
+        dydt[OMEGA..OMEGA + 3].copy_from_slice(w_dot.as_slice());
+    }
+}
