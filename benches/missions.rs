@@ -7,6 +7,9 @@
 //!   RKF7(8) at the deck's tolerance (0.4 mm, tests/val_leo_sh12.rs). Target ≤ 30 ms.
 //! - `missions/ballistic_sphere`: 46 s drop through the US 1976 atmosphere to the ground,
 //!   with the impact located to 1e-9 s (tests/val_ballistic_sphere.rs).
+//! - `missions/nesc_atmos_02_tumbling_brick_30s`: NESC case 2, 6DOF, 30 s with a print every
+//!   0.1 s (300 steps of RKF7(8)); inside the check-case envelope (tests/val_nesc.rs).
+//!   Target ≤ 2 ms.
 //!
 //! Per-step costs of each integrator on a J2 right-hand side are in `benches/integrators.rs`.
 //! Run with `cargo bench --bench missions`.
@@ -48,6 +51,7 @@ fn missions(c: &mut Criterion) {
         ("ballistic_sphere", "ballistic_sphere.toml"),
         ("two_stage_to_orbit_all_print_points", "two_stage_to_orbit.toml"),
         ("orbit_apsides_21_located_events", "orbit_apsides.toml"),
+        ("nesc_atmos_02_tumbling_brick_30s", "nesc/atmos_02.toml"),
     ] {
         let mission = deck(file);
         let summary = mats::mission::run(&mission, &mut NullSink).expect("reference deck runs");

@@ -103,6 +103,8 @@ pub struct RigidBodyInput {
     pub cg_body_m: Option<[f64; 3]>,
     /// Yaw, pitch, roll (3-2-1) relative to local geodetic North-East-Down, deg.
     pub euler_ned_deg: Option<[f64; 3]>,
+    /// Or the attitude as a unit quaternion [w, x, y, z] body → local NED.
+    pub quat_ned: Option<[f64; 4]>,
     /// Initial body rates p, q, r, deg/s.
     pub rates_deg_s: Option<[f64; 3]>,
     /// "inertial" (default) or "earth".

@@ -58,6 +58,37 @@ pub fn launch_frame(init: &InitialState, body: &CentralBody, r0: &Vector3<f64>, 
     }
 }
 
+/// Initial attitude (body → integration frame) and body rates relative to inertial space
+/// (body axes, rad/s) of a rigid body at inertial position `r_m` at time `t_s`: the Euler
+/// angles are taken relative to the local geodetic NED frame there; without them the
+/// `default_attitude` (from the launch frame) is kept. Earth-relative rates get the body's
+/// rotation added: `ω_b/i = ω_b/e + C_b←i ω_e`.
+pub fn initial_rotation(
+    init: &InitialRotation,
+    body: &CentralBody,
+    t_s: f64,
+    r_m: &Vector3<f64>,
+    default_attitude: UnitQuaternion<f64>,
+) -> (UnitQuaternion<f64>, Vector3<f64>) {
+    let attitude = match init.euler_ned_rad {
+        None => default_attitude,
+        Some([yaw, pitch, roll]) => {
+            let r_bf = body.rotation.to_body_fixed(t_s, r_m);
+            let geo = body_fixed_to_geodetic(&r_bf, &body.ellipsoid);
+            let ned_from_bf = *ned_from_earth_fixed(geo.lat_rad, geo.lon_rad).matrix();
+            let inertial_from_ned = body.rotation.inertial_to_body(t_s).transpose() * ned_from_bf.transpose();
+            let ned_from_body = dcm_from_quat(&quat_from_euler_321(yaw, pitch, roll));
+            UnitQuaternion::from_matrix(&(inertial_from_ned * ned_from_body))
+        }
+    };
+    let rates = Vector3::from(init.rates_rad_s);
+    let omega = match init.rates_relative_to {
+        RatesRelativeTo::Inertial => rates,
+        RatesRelativeTo::Earth => rates + attitude.inverse() * body.rotation.omega_rad_s(),
+    };
+    (attitude, omega)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -101,35 +132,4 @@ mod tests {
         assert!(Var::SpeedRel.eval(&d) < 1e-9);
         assert!((Var::Speed.eval(&d) - body.rotation.rate_rad_s * body.ellipsoid.a_m).abs() < 1e-9);
     }
-}
-
-/// Initial attitude (body → integration frame) and body rates relative to inertial space
-/// (body axes, rad/s) of a rigid body at inertial position `r_m` at time `t_s`: the Euler
-/// angles are taken relative to the local geodetic NED frame there; without them the
-/// `default_attitude` (from the launch frame) is kept. Earth-relative rates get the body's
-/// rotation added: `ω_b/i = ω_b/e + C_b←i ω_e`.
-pub fn initial_rotation(
-    init: &InitialRotation,
-    body: &CentralBody,
-    t_s: f64,
-    r_m: &Vector3<f64>,
-    default_attitude: UnitQuaternion<f64>,
-) -> (UnitQuaternion<f64>, Vector3<f64>) {
-    let attitude = match init.euler_ned_rad {
-        None => default_attitude,
-        Some([yaw, pitch, roll]) => {
-            let r_bf = body.rotation.to_body_fixed(t_s, r_m);
-            let geo = body_fixed_to_geodetic(&r_bf, &body.ellipsoid);
-            let ned_from_bf = *ned_from_earth_fixed(geo.lat_rad, geo.lon_rad).matrix();
-            let inertial_from_ned = body.rotation.inertial_to_body(t_s).transpose() * ned_from_bf.transpose();
-            let ned_from_body = dcm_from_quat(&quat_from_euler_321(yaw, pitch, roll));
-            UnitQuaternion::from_matrix(&(inertial_from_ned * ned_from_body))
-        }
-    };
-    let rates = Vector3::from(init.rates_rad_s);
-    let omega = match init.rates_relative_to {
-        RatesRelativeTo::Inertial => rates,
-        RatesRelativeTo::Earth => rates + attitude.inverse() * body.rotation.omega_rad_s(),
-    };
-    (attitude, omega)
 }

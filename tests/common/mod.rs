@@ -4,6 +4,7 @@ use mats::mission::run::PrintPoint;
 use mats::mission::{PhaseEventRecord, Sink};
 
 /// Keeps every phase event, ignores print points.
+#[allow(dead_code)]
 #[derive(Default)]
 pub struct Events(pub Vec<PhaseEventRecord>);
 
@@ -13,6 +14,21 @@ impl Sink for Events {
     }
     fn event(&mut self, e: &PhaseEventRecord) -> std::io::Result<()> {
         self.0.push(e.clone());
+        Ok(())
+    }
+}
+
+/// Keeps the derived state of every print point (the vehicle's name is dropped).
+#[allow(dead_code)]
+#[derive(Default)]
+pub struct Points(pub Vec<mats::vars::Derived>);
+
+impl Sink for Points {
+    fn print_point(&mut self, p: &PrintPoint) -> std::io::Result<()> {
+        self.0.push(*p.d);
+        Ok(())
+    }
+    fn event(&mut self, _e: &PhaseEventRecord) -> std::io::Result<()> {
         Ok(())
     }
 }

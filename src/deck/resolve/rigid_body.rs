@@ -4,12 +4,26 @@
 use super::{quantity, Ctx};
 use crate::deck::schema::{QuantityInput, RigidBodyInput};
 use crate::deck::DeckError;
+use crate::dynamics::rigid_body::euler_321_from_quat;
 use crate::dynamics::six_dof::config::{
     AeroMoments, InertiaModel, InitialRotation, RatesRelativeTo, RigidBodyConfig, INERTIA_TABLE_ARGS,
 };
 use crate::vars::Var;
 use crate::vehicle::Quantity;
 use nalgebra::Vector3;
+
+/// The 3-2-1 angles of a quaternion body → NED that must be a rotation: finite, unit norm
+/// within 1e-9 (a hand-typed or truncated quaternion is an error, not silently normalised).
+fn quat_to_euler(cx: &Ctx, path: &[&str], q: [f64; 4]) -> Result<[f64; 3], DeckError> {
+    let norm = q.iter().map(|x| x * x).sum::<f64>().sqrt();
+    if !norm.is_finite() || (norm - 1.0).abs() > 1e-9 {
+        return Err(
+            cx.invalid(path, format!("quaternion {q:?} is not a rotation: its norm is {norm}, not 1 (within 1e-9)"))
+        );
+    }
+    let e = euler_321_from_quat(&q);
+    Ok([e.yaw_rad, e.pitch_rad, e.roll_rad])
+}
 
 /// Resolve and validate the rigid-body data of vehicle `name` (initial mass `mass_kg`,
 /// propellant `propellant_kg`).
@@ -53,8 +67,11 @@ pub(super) fn resolve_rigid_body(
         Ok(Vector3::from(v))
     };
     let cg_body_m = vec3("cg_body_m", r.cg_body_m)?;
+    if r.euler_ned_deg.is_some() && r.quat_ned.is_some() {
+        return Err(cx.invalid(&path("quat_ned"), "give either `euler_ned_deg` or `quat_ned`, not both"));
+    }
     let euler_ned_rad = match r.euler_ned_deg {
-        None => None,
+        None => r.quat_ned.map(|q| quat_to_euler(cx, &path("quat_ned"), q)).transpose()?,
         Some([yaw, pitch, roll]) => {
             let k = path("euler_ned_deg");
             let yaw = cx.check(&k, yaw, |x| (-360.0..=360.0).contains(&x), "yaw is outside [−360, 360] deg")?;
