@@ -7,4 +7,6 @@ pub mod run;
 
 pub use config::{InitialState, IntegrationFrame, Mission, OutputConfig, Vehicle};
 pub use initial::{initial_state, launch_frame};
-pub use run::{run, run_with_guidance, PhaseEventKind, PhaseEventRecord, RunError, RunSummary, Sink, VehicleFinal};
+pub use run::{
+    run, run_with_guidance, PhaseEndState, PhaseEventKind, PhaseEventRecord, RunError, RunSummary, Sink, VehicleFinal,
+};

@@ -84,6 +84,21 @@ pub struct RunSummary {
     pub rhs_evaluations: u64,
     /// Accepted integration steps, all vehicles.
     pub steps: u64,
+    /// The state at the end of every phase flown, in the order flown (for the iterator's
+    /// constraints; not written to summary.json).
+    #[serde(skip)]
+    pub phase_ends: Vec<PhaseEndState>,
+}
+
+/// The state of a vehicle when one of its phases ended.
+#[derive(Debug, Clone, Copy)]
+pub struct PhaseEndState {
+    /// Index of the vehicle in the mission.
+    pub vehicle: usize,
+    /// Phase id.
+    pub phase: u32,
+    /// Everything derived at the phase end.
+    pub d: Derived,
 }
 
 /// A print point handed to sinks.
@@ -422,6 +437,9 @@ fn fly(
             },
         )?;
         let (ended, jump) = fly_phase(env, vehicle, phase, &mut st, sink, summary)?;
+        if let Some(d) = st.end {
+            summary.phase_ends.push(PhaseEndState { vehicle: vi, phase: phase.id, d });
+        }
         let text = ended.join("; ");
         let next = match jump {
             Some(j) => Some(j),
