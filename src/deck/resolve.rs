@@ -169,6 +169,16 @@ pub fn resolve(
     for (name, v) in &input.vehicle {
         vehicles.push(resolve_vehicle(&cx, name, v, &vehicle_names, &phases, &body)?);
     }
+    for ph in phases.iter().filter(|ph| ph.ablation) {
+        let v = &vehicles[ph.vehicle];
+        if v.ablation.is_none() {
+            let id = ph.id.to_string();
+            return Err(cx.invalid(
+                &["phase", &id, "ablation"],
+                format!("phase {id} turns ablation on but vehicle `{}` has no [vehicle.{}.ablation] tables", v.name, v.name),
+            ));
+        }
+    }
     let output = resolve_output(&cx, input.output.as_ref())?;
     Ok(Mission {
         name: input.mission.name.clone(),
@@ -327,7 +337,64 @@ fn resolve_vehicle(
         "must be in [0, mass_kg)",
     )?;
     let engines = resolve_engines(cx, name, v)?;
-    Ok(Vehicle { name: name.to_owned(), mass_kg, area_m2, cd, initial, first_phase, propellant_kg, engines })
+    let oq = |k: &'static str, q: &Option<QuantityInput>| q.as_ref().map(|q| quantity(cx, &p(k), q)).transpose();
+    let aero = crate::vehicle::Aero {
+        cn: oq("cn", &v.cn)?,
+        cy: oq("cy", &v.cy)?,
+        cg_x_m: oq("cg_x_m", &v.cg_x_m)?,
+        cg_offset_pitch_m: oq("cg_offset_pitch_m", &v.cg_offset_pitch_m)?,
+        cg_offset_yaw_m: oq("cg_offset_yaw_m", &v.cg_offset_yaw_m)?,
+        cp_pitch_x_m: oq("cp_pitch_x_m", &v.cp_pitch_x_m)?,
+        cp_yaw_x_m: oq("cp_yaw_x_m", &v.cp_yaw_x_m)?,
+    };
+    if aero.has_forces() && area_m2 == 0.0 {
+        return Err(cx.invalid(&p("area_m2"), "normal- or side-force coefficients need a positive reference area"));
+    }
+    let ablation = match &v.ablation {
+        None => None,
+        Some(a) => {
+            let ap = |k: &'static str| ["vehicle", name, "ablation", k];
+            in_range(cx, &ap("mass_rate_kg_s"), &a.mass_rate_kg_s, 0.0, f64::INFINITY, "a mass-loss rate (kg/s)")?;
+            if let Some(loss) = &a.area_loss_m2 {
+                in_range(cx, &ap("area_loss_m2"), loss, 0.0, area_m2, "an area loss (m², at most the reference area)")?;
+            }
+            Some(crate::vehicle::Ablation {
+                mass_rate_kg_s: quantity(cx, &ap("mass_rate_kg_s"), &a.mass_rate_kg_s)?,
+                area_loss_m2: a.area_loss_m2.as_ref().map(|q| quantity(cx, &ap("area_loss_m2"), q)).transpose()?,
+            })
+        }
+    };
+    Ok(Vehicle {
+        name: name.to_owned(),
+        mass_kg,
+        area_m2,
+        cd,
+        initial,
+        first_phase,
+        propellant_kg,
+        engines,
+        aero,
+        ablation,
+    })
+}
+
+/// Require a number, or every tabulated value, to lie in `[lo, hi]`.
+fn in_range(cx: &Ctx, path: &[&str], q: &QuantityInput, lo: f64, hi: f64, what: &str) -> Result<(), DeckError> {
+    fn collect(v: &crate::table::Values, out: &mut Vec<f64>) {
+        match v {
+            crate::table::Values::Flat(x) => out.extend_from_slice(x),
+            crate::table::Values::Nested(n) => n.iter().for_each(|v| collect(v, out)),
+        }
+    }
+    let mut values = Vec::new();
+    match q {
+        QuantityInput::Number(x) => values.push(*x),
+        QuantityInput::Table(spec) => collect(&spec.values, &mut values),
+    }
+    match values.into_iter().find(|x| !(lo..=hi).contains(x)) {
+        Some(bad) => Err(cx.invalid(path, format!("value {bad} is outside [{lo}, {hi}] for {what}"))),
+        None => Ok(()),
+    }
 }
 
 fn deg(cx: &Ctx, path: &[&str], v: f64, lo: f64, hi: f64) -> Result<f64, DeckError> {
@@ -505,6 +572,8 @@ fn default_phase(vehicle: usize, engines: usize) -> Phase {
         steering: crate::steering::Steering::LaunchVertical,
         steering_text: "launch_vertical".into(),
         guidance: None,
+        attitude_init: None,
+        ablation: false,
     }
 }
 
@@ -549,6 +618,7 @@ fn resolve_phases(
         ph.set_propellant_kg = None;
         ph.next = None;
         ph.repeat = None;
+        ph.attitude_init = None;
         supersede(cx, key, p, &mut ph, body)?;
         if ph.criteria.is_empty() && !ph.propulsion.any_on() {
             return Err(cx.invalid(
@@ -715,6 +785,12 @@ fn supersede(cx: &Ctx, key: &str, p: &PhaseInput, ph: &mut Phase, body: &Central
     }
     if let Some(g) = &p.guidance {
         ph.guidance = resolve_guidance(cx, key, g, n_engines)?;
+    }
+    if let Some(a) = p.ablation {
+        ph.ablation = a;
+    }
+    if let Some(a) = &p.attitude_init {
+        ph.attitude_init = Some(resolve_attitude_init(cx, key, a)?);
     }
     if let Some(st) = &p.steering {
         let (law, text) = resolve_steering(cx, key, st)?;
@@ -945,29 +1021,68 @@ fn resolve_steering(cx: &Ctx, key: &str, st: &SteeringInput) -> Result<(crate::s
     use crate::vehicle::Quantity;
     let path = |k: &'static str| ["phase", key, "steering", k];
     let q = |k: &'static str, v: &Option<QuantityInput>, default: f64| -> Result<Quantity, DeckError> {
-        v.as_ref().map_or(Ok(Quantity::Constant(default)), |v| quantity(cx, &path(k), v))
+        let Some(v) = v else { return Ok(Quantity::Constant(default)) };
+        // The angle of attack follows from the attitude the law sets: it cannot be an argument.
+        if let QuantityInput::Table(spec) = v {
+            if let Some(a) = spec.args.iter().find(|a| ["alpha_deg", "alpha_pitch_deg", "alpha_yaw_deg"].contains(&a.as_str())) {
+                return Err(cx.invalid(&path(k), format!("a steering table cannot take `{a}` as argument: the angle of attack follows from the attitude the law sets")));
+            }
+        }
+        quantity(cx, &path(k), v)
     };
-    const LAWS: [&str; 8] = [
+    const LAWS: [&str; 10] = [
         "launch_vertical",
         "pitch_program",
         "zero_lift",
         "inertial_velocity",
         "local_horizontal",
+        "orbit_plane",
         "inertial_hold",
         "body_rates",
+        "rate_tables",
         "fixed",
     ];
+    let takes_roll = ["pitch_program", "local_horizontal", "orbit_plane"].contains(&st.law.as_str());
+    if st.roll_deg.is_some() && !takes_roll {
+        return Err(cx.invalid(&path("roll_deg"), format!("law `{}` takes no roll_deg (pitch_program, local_horizontal, orbit_plane do)", st.law)));
+    }
+    let rate_keys = st.roll_rate_deg_s.is_some() || st.pitch_rate_deg_s.is_some() || st.yaw_rate_deg_s.is_some();
+    if rate_keys && st.law != "rate_tables" {
+        return Err(cx.invalid(&path("law"), format!("roll/pitch/yaw_rate_deg_s apply to law `rate_tables`, not `{}`", st.law)));
+    }
     let law = match st.law.as_str() {
         "launch_vertical" => Steering::LaunchVertical,
         "pitch_program" => Steering::PitchProgram {
             pitch_deg: q("pitch_deg", &st.pitch_deg, 0.0)?,
             yaw_deg: q("yaw_deg", &st.yaw_deg, 0.0)?,
+            roll_deg: q("roll_deg", &st.roll_deg, 0.0)?,
         },
+        "orbit_plane" => Steering::OrbitPlane {
+            pitch_deg: q("pitch_deg", &st.pitch_deg, 0.0)?,
+            yaw_deg: q("yaw_deg", &st.yaw_deg, 0.0)?,
+            roll_deg: q("roll_deg", &st.roll_deg, 0.0)?,
+        },
+        "rate_tables" => {
+            if !rate_keys {
+                return Err(cx.invalid(
+                    &path("law"),
+                    "rate_tables needs at least one of roll_rate_deg_s, pitch_rate_deg_s, yaw_rate_deg_s",
+                ));
+            }
+            Steering::RateTables {
+                rates_deg_s: Box::new([
+                    q("roll_rate_deg_s", &st.roll_rate_deg_s, 0.0)?,
+                    q("pitch_rate_deg_s", &st.pitch_rate_deg_s, 0.0)?,
+                    q("yaw_rate_deg_s", &st.yaw_rate_deg_s, 0.0)?,
+                ]),
+            }
+        }
         "zero_lift" => Steering::ZeroLift,
         "inertial_velocity" => Steering::InertialVelocity,
         "local_horizontal" => Steering::LocalHorizontal {
             pitch_deg: q("pitch_deg", &st.pitch_deg, 0.0)?,
             az_deg: q("az_deg", &st.az_deg, 90.0)?,
+            roll_deg: q("roll_deg", &st.roll_deg, 0.0)?,
         },
         "inertial_hold" => Steering::InertialHold,
         "body_rates" => {
@@ -987,8 +1102,36 @@ fn resolve_steering(cx: &Ctx, key: &str, st: &SteeringInput) -> Result<(crate::s
             return Err(cx.invalid(&path("law"), format!("unknown steering law `{other}` ({}){hint}", LAWS.join(", "))));
         }
     };
-    let _ = st.roll_deg;
     Ok((law, st.law.clone()))
+}
+
+fn resolve_attitude_init(
+    cx: &Ctx,
+    key: &str,
+    a: &AttitudeInitInput,
+) -> Result<crate::steering::AttitudeInit, DeckError> {
+    use crate::steering::AttitudeInit;
+    let path = |k: &'static str| ["phase", key, "attitude_init", k];
+    const ALIGN: [&str; 3] = ["launch_vertical", "inertial_velocity", "relative_velocity"];
+    match (&a.align, &a.body_axes) {
+        (Some(_), Some(_)) => {
+            Err(cx.invalid(&["phase", key, "attitude_init"], "give either `align` or `body_axes`, not both"))
+        }
+        (None, None) => Err(cx.invalid(&["phase", key, "attitude_init"], "attitude_init needs `align` or `body_axes`")),
+        (None, Some(rows)) => crate::steering::attitude_from_body_axes(rows)
+            .map(AttitudeInit::BodyAxes)
+            .map_err(|e| cx.invalid(&path("body_axes"), e.to_string())),
+        (Some(name), None) => match name.as_str() {
+            "launch_vertical" => Ok(AttitudeInit::LaunchVertical),
+            "inertial_velocity" => Ok(AttitudeInit::InertialVelocity),
+            "relative_velocity" => Ok(AttitudeInit::RelativeVelocity),
+            other => {
+                let s = suggest(other, ALIGN);
+                let hint = s.first().map(|s| format!("; did you mean `{s}`?")).unwrap_or_default();
+                Err(cx.invalid(&path("align"), format!("unknown alignment `{other}` ({}){hint}", ALIGN.join(", "))))
+            }
+        },
+    }
 }
 
 fn resolve_engines(cx: &Ctx, name: &str, v: &VehicleInput) -> Result<Vec<crate::vehicle::Engine>, DeckError> {
@@ -1004,9 +1147,22 @@ fn resolve_engines(cx: &Ctx, name: &str, v: &VehicleInput) -> Result<Vec<crate::
             return Err(cx.invalid(&path, format!("engine `{}` needs two of thrust_vac_n, isp_vac_s, mass_flow_kg_s to know its flow (it has {given})", e.name)));
         }
         let opt = |q: &Option<QuantityInput>| q.as_ref().map(|q| quantity(cx, &path, q)).transpose();
-        let dir = Vector3::from(e.direction_body.unwrap_or([1.0, 0.0, 0.0]));
+        let cant = e.cant_pitch_deg.is_some() || e.cant_yaw_deg.is_some();
+        if cant && e.direction_body.is_some() {
+            return Err(cx.invalid(&path, "give either direction_body or cant_pitch_deg / cant_yaw_deg, not both"));
+        }
+        let dir = if cant {
+            let p = deg(cx, &path, e.cant_pitch_deg.unwrap_or(0.0), -90.0, 90.0)?;
+            let y = deg(cx, &path, e.cant_yaw_deg.unwrap_or(0.0), -180.0, 180.0)?;
+            crate::vehicle::cant_direction(p, y).into_inner()
+        } else {
+            Vector3::from(e.direction_body.unwrap_or([1.0, 0.0, 0.0]))
+        };
         if dir.norm() <= 1e-9 || !dir.iter().all(|x| x.is_finite()) {
             return Err(cx.invalid(&path, "direction_body must be a non-zero finite vector"));
+        }
+        if !e.location_body_m.unwrap_or([0.0; 3]).iter().all(|x| x.is_finite()) {
+            return Err(cx.invalid(&path, "location_body_m must be finite"));
         }
         out.push(crate::vehicle::Engine {
             name: e.name.clone(),

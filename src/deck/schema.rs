@@ -83,6 +83,38 @@ pub struct VehicleInput {
     #[serde(default)]
     pub engines: Vec<EngineInput>,
     pub initial: InitialInput,
+    /// Normal-force coefficient (along −z body).
+    #[serde(default)]
+    pub cn: Option<QuantityInput>,
+    /// Side-force coefficient (along +y body).
+    #[serde(default)]
+    pub cy: Option<QuantityInput>,
+    /// Centre of gravity along body x, m (6DOF only).
+    #[serde(default)]
+    pub cg_x_m: Option<QuantityInput>,
+    /// Centre-of-gravity offset in pitch (body z), m (6DOF only).
+    #[serde(default)]
+    pub cg_offset_pitch_m: Option<QuantityInput>,
+    /// Centre-of-gravity offset in yaw (body y), m (6DOF only).
+    #[serde(default)]
+    pub cg_offset_yaw_m: Option<QuantityInput>,
+    /// Centre of pressure in the pitch plane, body x, m (6DOF only).
+    #[serde(default)]
+    pub cp_pitch_x_m: Option<QuantityInput>,
+    /// Centre of pressure in the yaw plane, body x, m (6DOF only).
+    #[serde(default)]
+    pub cp_yaw_x_m: Option<QuantityInput>,
+    /// `[vehicle.NAME.ablation]`: mass and area loss tables.
+    #[serde(default)]
+    pub ablation: Option<AblationInput>,
+}
+
+/// `[vehicle.NAME.ablation]`: `mass_rate_kg_s` (≥ 0) and optional `area_loss_m2`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AblationInput {
+    pub mass_rate_kg_s: QuantityInput,
+    pub area_loss_m2: Option<QuantityInput>,
 }
 
 /// A number or a table of variables.
@@ -107,6 +139,12 @@ pub struct EngineInput {
     pub direction_body: Option<[f64; 3]>,
     #[serde(default)]
     pub location_body_m: Option<[f64; 3]>,
+    /// Thrust misalignment from body x in pitch (toward −z), deg; excludes `direction_body`.
+    #[serde(default)]
+    pub cant_pitch_deg: Option<f64>,
+    /// Thrust misalignment from body x in yaw (toward +y), deg.
+    #[serde(default)]
+    pub cant_yaw_deg: Option<f64>,
 }
 
 /// `steering = { law = "...", … }`.
@@ -116,9 +154,23 @@ pub struct SteeringInput {
     pub law: String,
     pub pitch_deg: Option<QuantityInput>,
     pub yaw_deg: Option<QuantityInput>,
-    pub roll_deg: Option<f64>,
+    pub roll_deg: Option<QuantityInput>,
     pub az_deg: Option<QuantityInput>,
     pub rates_deg_s: Option<[f64; 3]>,
+    /// `rate_tables`: rates about body x, y, z, deg/s (numbers or tables).
+    pub roll_rate_deg_s: Option<QuantityInput>,
+    pub pitch_rate_deg_s: Option<QuantityInput>,
+    pub yaw_rate_deg_s: Option<QuantityInput>,
+}
+
+/// `attitude_init = { align = "launch_vertical" | "inertial_velocity" | "relative_velocity" }`
+/// or `attitude_init = { body_axes = [[x], [y], [z]] }` (rows: body axes in the integration
+/// frame).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AttitudeInitInput {
+    pub align: Option<String>,
+    pub body_axes: Option<[[f64; 3]; 3]>,
 }
 
 /// A bool for every engine, or one per engine.
@@ -225,6 +277,10 @@ pub struct PhaseInput {
     pub throttle: Option<PerEngine<f64>>,
     pub steering: Option<SteeringInput>,
     pub guidance: Option<GuidanceInput>,
+    /// Attitude at the phase start (applies to this phase only).
+    pub attitude_init: Option<AttitudeInitInput>,
+    /// Whether the vehicle's ablation tables act (carries over; default false).
+    pub ablation: Option<bool>,
 }
 
 /// `guidance = { every_s = 1.0, at_phase_start = true, timeout_s = 5.0, on_timeout = "abort" }`;

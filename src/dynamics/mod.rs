@@ -10,4 +10,4 @@ mod point_mass;
 pub mod rigid_body;
 
 pub use forces::{build_forces, CentralGravity, DynamicsError, Forces, RunContext, ThirdBody};
-pub use point_mass::{PointMass3Dof, Propulsion};
+pub use point_mass::{PointMass3Dof, Propulsion, ABLATED_INDEX, FULL_DIM, MASS_INDEX, QUAT_INDEX};

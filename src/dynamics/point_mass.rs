@@ -1,4 +1,13 @@
 //! Three-degree-of-freedom point-mass translational dynamics, coasting or powered.
+//!
+//! State layout (integration frame): `[r (m), v (m/s)]` coasting; `+ [m (kg)]` when an engine
+//! burns; the full layout `[r, v, m, m_ablated (kg), q_w, q_x, q_y, q_z]` when the phase ablates
+//! or steers by integrated rates ([`Steering::RateTables`]), with `q` the attitude body →
+//! integration frame (its norm drifts freely; the attitude is read normalised).
+//!
+//! Aerodynamics: drag q·S·CD along −v_air; normal force q·S·CN along −z body and side force
+//! q·S·CY along +y body (from the attitude), all on the reference area after ablation, all off
+//! with `drag = false`. The centre of gravity and centres of pressure do not enter 3DOF forces.
 
 use super::{DynamicsError, Forces, RunContext};
 use crate::body::CentralBody;
@@ -7,11 +16,20 @@ use crate::frame::geodetic::body_fixed_to_geodetic;
 use crate::frame::ned_from_earth_fixed;
 use crate::integrate::OdeSystem;
 use crate::phase::PropulsionConfig;
-use crate::steering::{LaunchFrame, Steering, SteeringInput};
+use crate::steering::{quaternion_rate, unit_from_components, LaunchFrame, Steering, SteeringInput};
 use crate::vars::sample::Air;
 use crate::vars::{Derived, Sample, Var};
-use crate::vehicle::{Engine, Quantity};
+use crate::vehicle::{Ablation, Aero, Engine, Quantity};
 use nalgebra::{UnitQuaternion, Vector3};
+
+/// Index of the mass in the state (layouts of dimension 7 and [`FULL_DIM`]).
+pub const MASS_INDEX: usize = 6;
+/// Index of the ablated mass (kg since the phase start) in the full layout.
+pub const ABLATED_INDEX: usize = 7;
+/// Index of the attitude quaternion `[w, x, y, z]` in the full layout.
+pub const QUAT_INDEX: usize = 8;
+/// Dimension of the full layout (and the largest state of the 3DOF model).
+pub const FULL_DIM: usize = 12;
 
 /// Propulsion and attitude of a phase.
 pub struct Propulsion<'a> {
@@ -29,9 +47,10 @@ pub struct Propulsion<'a> {
     pub start_t_s: f64,
 }
 
-/// Point-mass equations of motion r̈ = g(r) + a_third + a_srp + a_drag + F_thrust/m, with
-/// ṁ = −Σ flow when powered. State `[r (m), v (m/s)]` in the integration frame, plus `m (kg)`
-/// when any engine burns (so coasting phases stay in second-order form for Gauss–Jackson).
+/// Point-mass equations of motion r̈ = g(r) + a_third + a_srp + a_drag + a_aero + F_thrust/m,
+/// with ṁ = −(Σ flow + ablation rate). State `[r (m), v (m/s)]` in the integration frame, plus
+/// `m (kg)` when any engine burns (so coasting phases stay in second-order form for
+/// Gauss–Jackson), or the full layout (see the module docs).
 pub struct PointMass3Dof<'a> {
     /// The central body (rotation, ellipsoid).
     pub body: &'a CentralBody,
@@ -53,6 +72,10 @@ pub struct PointMass3Dof<'a> {
     pub t_phase_start_s: f64,
     /// First model error met inside the right-hand side (reported after the step).
     pub fault: Option<DynamicsError>,
+    /// Normal- and side-force coefficients (`None`: drag only).
+    pub aero: Option<&'a Aero>,
+    /// Ablation acting in this phase (`None`: none).
+    pub ablation: Option<&'a Ablation>,
 }
 
 /// What the right-hand side computes at one instant, shared by `rhs` and `sample`.
@@ -61,11 +84,75 @@ struct Eval {
     grav_m_s2: Vector3<f64>,
     drag_m_s2: Vector3<f64>,
     thrust_inertial_n: Vector3<f64>,
+    lift_m_s2: Vector3<f64>,
     thrust_n: f64,
     mass_flow_kg_s: f64,
+    ablation_kg_s: f64,
     attitude: UnitQuaternion<f64>,
+    /// Body rates to integrate into the state quaternion (rate steering).
+    omega_body_rad_s: Option<Vector3<f64>>,
+    /// Total, pitch and yaw angles of attack, rad.
+    aoa_rad: [f64; 3],
+    area_m2: f64,
     air: Air,
     v_air_m_s: Vector3<f64>,
+}
+
+/// Table arguments at one instant: the common ones directly, any other through the symbol
+/// table (built from the kinematic state).
+struct Args<'b> {
+    t: f64,
+    t0: f64,
+    r: Vector3<f64>,
+    v: Vector3<f64>,
+    mass: f64,
+    propellant: f64,
+    alt_m: f64,
+    mach: f64,
+    airspeed: f64,
+    q_pa: f64,
+    /// Total, pitch and yaw angles of attack, rad (0 until the attitude is known).
+    aoa_rad: [f64; 3],
+    area_m2: f64,
+    body: &'b CentralBody,
+}
+
+impl Args<'_> {
+    #[inline]
+    fn get(&self, var: Var) -> f64 {
+        match var {
+            Var::TimeS => self.t,
+            Var::TimeMin => self.t / 60.0,
+            Var::PhaseTimeS => self.t - self.t0,
+            Var::Mass => self.mass,
+            Var::Propellant => self.propellant,
+            Var::Alt if self.alt_m.is_finite() => self.alt_m,
+            Var::AltKm if self.alt_m.is_finite() => self.alt_m / 1e3,
+            Var::Mach => self.mach,
+            Var::Airspeed => self.airspeed,
+            Var::DynPressure => self.q_pa,
+            Var::Alpha => self.aoa_rad[0].to_degrees(),
+            Var::AlphaPitch => self.aoa_rad[1].to_degrees(),
+            Var::AlphaYaw => self.aoa_rad[2].to_degrees(),
+            Var::RefArea => self.area_m2,
+            other => {
+                let s = Sample::kinematic(self.t, self.t0, self.r, self.v, self.mass);
+                other.eval(&Derived::new(&s, self.body))
+            }
+        }
+    }
+}
+
+/// Total, pitch and yaw angles of attack (rad) of the air-relative velocity `v_air` for
+/// `attitude`; atan2 of |x × v| and x · v keeps full precision near zero (acos does not).
+fn angles_of_attack(attitude: &UnitQuaternion<f64>, v_air: &Vector3<f64>) -> [f64; 3] {
+    if v_air.norm() == 0.0 {
+        return [0.0; 3];
+    }
+    let x_body = attitude * Vector3::x();
+    let total = x_body.cross(v_air).norm().atan2(x_body.dot(v_air));
+    let vb = attitude.inverse_transform_vector(v_air);
+    [total, vb.z.atan2(vb.x), vb.y.atan2(vb.x)]
 }
 
 impl<'a> PointMass3Dof<'a> {
@@ -89,6 +176,8 @@ impl<'a> PointMass3Dof<'a> {
             propellant_start_kg: 0.0,
             t_phase_start_s: 0.0,
             fault: None,
+            aero: None,
+            ablation: None,
         }
     }
 
@@ -97,12 +186,32 @@ impl<'a> PointMass3Dof<'a> {
         self.prop.as_ref().is_some_and(|p| p.config.any_on())
     }
 
-    /// Dimension of the state vector.
+    /// Whether the state needs the full layout (ablation or integrated rate steering).
+    pub fn full_layout(&self) -> bool {
+        self.ablation.is_some() || self.prop.as_ref().is_some_and(|p| p.steering.integrates_attitude())
+    }
+
+    /// Dimension of the state vector: 6 coasting, 7 powered, [`FULL_DIM`] in the full layout.
     pub fn dim(&self) -> usize {
-        if self.powered() {
+        if self.full_layout() {
+            FULL_DIM
+        } else if self.powered() {
             7
         } else {
             6
+        }
+    }
+
+    /// Fill the state `y` (any layout, by its length) from position and velocity `rv`, mass
+    /// and attitude; the ablated mass starts at 0.
+    pub fn pack_state(rv: &[f64; 6], mass_kg: f64, attitude: &UnitQuaternion<f64>, y: &mut [f64]) {
+        y[..6].copy_from_slice(rv);
+        if y.len() > MASS_INDEX {
+            y[MASS_INDEX] = mass_kg;
+        }
+        if y.len() >= FULL_DIM {
+            y[ABLATED_INDEX] = 0.0;
+            y[QUAT_INDEX..FULL_DIM].copy_from_slice(&[attitude.w, attitude.i, attitude.j, attitude.k]);
         }
     }
 
@@ -113,11 +222,18 @@ impl<'a> PointMass3Dof<'a> {
     }
 
     fn mass_of(&self, y: &[f64]) -> f64 {
-        if y.len() > 6 {
-            y[6]
+        if y.len() > MASS_INDEX {
+            y[MASS_INDEX]
         } else {
             self.mass_kg
         }
+    }
+
+    /// Propellant on board for state `y`: the start load less the mass lost other than by
+    /// ablation.
+    fn propellant_of(&self, y: &[f64]) -> f64 {
+        let ablated = if y.len() > ABLATED_INDEX { y[ABLATED_INDEX] } else { 0.0 };
+        self.propellant_start_kg - (self.mass_kg - self.mass_of(y) - ablated)
     }
 
     #[inline]
@@ -164,37 +280,25 @@ impl<'a> PointMass3Dof<'a> {
         }
         let airspeed = v_air.norm();
         let mach = if air.speed_of_sound_m_s > 0.0 { airspeed / air.speed_of_sound_m_s } else { 0.0 };
-        let t0 = self.t_phase_start_s;
-        let propellant = self.propellant_start_kg - (self.mass_kg - mass);
-        let body = self.body;
-        // Table arguments: the common ones directly, any other through the symbol table.
-        let mut lookup = |var: Var| -> f64 {
-            match var {
-                Var::TimeS => t,
-                Var::TimeMin => t / 60.0,
-                Var::PhaseTimeS => t - t0,
-                Var::Mass => mass,
-                Var::Propellant => propellant,
-                Var::Alt if alt_m.is_finite() => alt_m,
-                Var::AltKm if alt_m.is_finite() => alt_m / 1e3,
-                Var::Mach => mach,
-                Var::Airspeed => airspeed,
-                Var::DynPressure => 0.5 * air.density_kg_m3 * airspeed * airspeed,
-                other => {
-                    let s = Sample::kinematic(t, t0, r, v, mass);
-                    other.eval(&Derived::new(&s, body))
-                }
-            }
+        let mut args = Args {
+            t,
+            t0: self.t_phase_start_s,
+            r,
+            v,
+            mass,
+            propellant: self.propellant_of(y),
+            alt_m,
+            mach,
+            airspeed,
+            q_pa: 0.5 * air.density_kg_m3 * airspeed * airspeed,
+            aoa_rad: [0.0; 3],
+            area_m2: self.area_m2,
+            body: self.body,
         };
-        let mut drag = Vector3::zeros();
-        if aero && air.density_kg_m3 > 0.0 {
-            let cd_area = self.cd.value(&mut lookup) * self.area_m2;
-            drag = v_air * (-0.5 * air.density_kg_m3 * airspeed * cd_area / mass);
-        }
+        // Attitude first: the angles of attack (table arguments of the aerodynamics) follow it.
         let mut attitude = UnitQuaternion::identity();
-        let mut thrust_inertial = Vector3::zeros();
-        let mut thrust_n = 0.0;
-        let mut mass_flow = 0.0;
+        let mut omega = None;
+        let q_state = (y.len() >= FULL_DIM).then(|| unit_from_components(&[y[8], y[9], y[10], y[11]]));
         if let Some(p) = &self.prop {
             let input = SteeringInput {
                 dt_s: t - p.start_t_s,
@@ -204,32 +308,63 @@ impl<'a> PointMass3Dof<'a> {
                 launch: &p.launch,
                 start: &p.start_attitude,
                 pole: &Vector3::z(),
+                integrated: q_state.as_ref(),
             };
-            attitude = p.steering.attitude(&input, &mut lookup);
-            if p.config.any_on() {
-                let mut f_body = Vector3::zeros();
-                for (i, e) in p.engines.iter().enumerate() {
-                    if !p.config.engines_on[i] {
-                        continue;
-                    }
-                    let out = e.output(p.config.throttle[i], air.pressure_pa, &mut lookup);
-                    f_body += out.force_body_n;
-                    thrust_n += out.thrust_n;
-                    mass_flow += out.mass_flow_kg_s;
-                }
-                thrust_inertial = attitude * f_body;
+            attitude = p.steering.attitude(&input, &mut |var| args.get(var));
+            if q_state.is_some() {
+                omega = p.steering.body_rates_rad_s(&mut |var| args.get(var));
             }
         } else if v_air.norm() > 0.0 {
             attitude = crate::steering::attitude_from_x(&v_air.normalize(), &r.normalize(), &Vector3::z());
         }
+        args.aoa_rad = angles_of_attack(&attitude, &v_air);
+        let mut ablation_kg_s = 0.0;
+        if let Some(ab) = self.ablation {
+            if let Some(loss) = &ab.area_loss_m2 {
+                args.area_m2 = (self.area_m2 - loss.value(&mut |var| args.get(var))).max(0.0);
+            }
+            ablation_kg_s = ab.mass_rate_kg_s.value(&mut |var| args.get(var));
+        }
+        let mut lookup = |var: Var| args.get(var);
+        let aero = aero && args.area_m2 > 0.0;
+        let mut drag = Vector3::zeros();
+        let mut lift = Vector3::zeros();
+        if aero && air.density_kg_m3 > 0.0 {
+            let cd_area = self.cd.value(&mut lookup) * args.area_m2;
+            drag = v_air * (-0.5 * air.density_kg_m3 * airspeed * cd_area / mass);
+            if let Some(a) = self.aero.filter(|a| a.has_forces()) {
+                lift = attitude * a.force_body_n(args.q_pa, args.area_m2, &mut lookup) / mass;
+            }
+        }
+        let mut thrust_inertial = Vector3::zeros();
+        let mut thrust_n = 0.0;
+        let mut mass_flow = 0.0;
+        if let Some(p) = self.prop.as_ref().filter(|p| p.config.any_on()) {
+            let mut f_body = Vector3::zeros();
+            for (i, e) in p.engines.iter().enumerate() {
+                if !p.config.engines_on[i] {
+                    continue;
+                }
+                let out = e.output(p.config.throttle[i], air.pressure_pa, &mut lookup);
+                f_body += out.force_body_n;
+                thrust_n += out.thrust_n;
+                mass_flow += out.mass_flow_kg_s;
+            }
+            thrust_inertial = attitude * f_body;
+        }
         Eval {
-            accel_m_s2: accel + drag + thrust_inertial / mass,
+            accel_m_s2: accel + drag + lift + thrust_inertial / mass,
             grav_m_s2: grav,
             drag_m_s2: drag,
             thrust_inertial_n: thrust_inertial,
+            lift_m_s2: lift,
             thrust_n,
             mass_flow_kg_s: mass_flow,
+            ablation_kg_s,
             attitude,
+            omega_body_rad_s: omega,
+            aoa_rad: args.aoa_rad,
+            area_m2: args.area_m2,
             air,
             v_air_m_s: v_air,
         }
@@ -250,11 +385,7 @@ impl<'a> PointMass3Dof<'a> {
         let mass = self.mass_of(y);
         let e = self.evaluate(t_s, y, true);
         let airspeed = e.v_air_m_s.norm();
-        let x_body = e.attitude * Vector3::x();
-        // atan2 of |x × v| and x · v keeps full precision near zero (acos does not).
-        let alpha_rad =
-            if airspeed > 0.0 { x_body.cross(&e.v_air_m_s).norm().atan2(x_body.dot(&e.v_air_m_s)) } else { 0.0 };
-        let sensed_inertial = (e.drag_m_s2 * mass + e.thrust_inertial_n) / mass;
+        let sensed_inertial = (e.drag_m_s2 * mass + e.thrust_inertial_n) / mass + e.lift_m_s2;
         Sample {
             air: e.air,
             airspeed_m_s: airspeed,
@@ -262,9 +393,13 @@ impl<'a> PointMass3Dof<'a> {
             grav_accel_m_s2: e.grav_m_s2.norm(),
             thrust_n: e.thrust_n,
             mass_flow_kg_s: e.mass_flow_kg_s,
-            propellant_kg: self.propellant_start_kg - (self.mass_kg - mass),
+            propellant_kg: self.propellant_of(y),
             attitude: e.attitude,
-            alpha_rad,
+            alpha_rad: e.aoa_rad[0],
+            alpha_pitch_rad: e.aoa_rad[1],
+            alpha_yaw_rad: e.aoa_rad[2],
+            ref_area_m2: e.area_m2,
+            lift_accel_m_s2: e.lift_m_s2.norm(),
             sensed_accel_body_m_s2: e.attitude.inverse() * sensed_inertial,
             ..Sample::kinematic(t_s, t_phase_start_s, r, v, mass)
         }
@@ -279,8 +414,14 @@ impl OdeSystem for PointMass3Dof<'_> {
         dydt[3] = e.accel_m_s2.x;
         dydt[4] = e.accel_m_s2.y;
         dydt[5] = e.accel_m_s2.z;
-        if dydt.len() > 6 {
-            dydt[6] = -e.mass_flow_kg_s;
+        if dydt.len() > MASS_INDEX {
+            dydt[MASS_INDEX] = -(e.mass_flow_kg_s + e.ablation_kg_s);
+        }
+        if dydt.len() >= FULL_DIM {
+            dydt[ABLATED_INDEX] = e.ablation_kg_s;
+            let q = [y[8], y[9], y[10], y[11]];
+            let dq = e.omega_body_rad_s.map_or([0.0; 4], |w| quaternion_rate(&q, &w));
+            dydt[QUAT_INDEX..FULL_DIM].copy_from_slice(&dq);
         }
     }
 }

@@ -80,6 +80,12 @@ pub struct Vehicle {
     /// Engines, in deck order.
     #[serde(skip)]
     pub engines: Vec<crate::vehicle::Engine>,
+    /// Normal- and side-force coefficients, centre of gravity and centres of pressure.
+    #[serde(skip)]
+    pub aero: crate::vehicle::Aero,
+    /// Ablative mass and area loss (acts in phases with `ablation = true`).
+    #[serde(skip)]
+    pub ablation: Option<crate::vehicle::Ablation>,
 }
 
 /// Output requests.

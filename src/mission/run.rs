@@ -6,7 +6,7 @@ use super::{initial_state, Mission};
 use crate::cosim::{
     AttitudeCommand, Command, GuidanceLink, GuidanceQuery, InterruptKind, LinkAnswer, PhaseRequest, TimeoutPolicy,
 };
-use crate::dynamics::{build_forces, DynamicsError, PointMass3Dof, Propulsion, RunContext};
+use crate::dynamics::{build_forces, DynamicsError, PointMass3Dof, Propulsion, RunContext, FULL_DIM};
 use crate::integrate::{IntegrateError, Integrator, StepOutcome};
 use crate::phase::locate::illinois;
 use crate::phase::{Criterion, MassChange, Phase};
@@ -512,6 +512,12 @@ fn fly_phase(
     let forces = build_forces(&phase.forces, &mission.body).map_err(|e| model_err(t0, e))?;
     let mut sys = PointMass3Dof::new(&mission.body, &forces, env.ctx, st.mass, &vehicle.cd, vehicle.area_m2);
     sys.t_phase_start_s = t0;
+    sys.aero = Some(&vehicle.aero);
+    sys.ablation = vehicle.ablation.as_ref().filter(|_| phase.ablation);
+    if let Some(init) = &phase.attitude_init {
+        let (r, v) = (Vector3::new(st.rv[0], st.rv[1], st.rv[2]), Vector3::new(st.rv[3], st.rv[4], st.rv[5]));
+        st.attitude = init.attitude(&st.launch, &r, &v, &mission.body.relative_velocity(&r, &v));
+    }
     sys.propellant_start_kg = st.propellant;
     sys.prop = Some(Propulsion {
         engines: &vehicle.engines,
@@ -522,16 +528,15 @@ fn fly_phase(
         start_t_s: t0,
     });
     let guided_engines = phase.guidance.is_some() && !vehicle.engines.is_empty();
-    let dim = if guided_engines { 7 } else { sys.dim() };
-    let mut y = [0.0; 7];
-    y[..6].copy_from_slice(&st.rv);
-    y[6] = st.mass;
+    let dim = if guided_engines { sys.dim().max(7) } else { sys.dim() };
+    let mut y = [0.0; FULL_DIM];
     let y = &mut y[..dim];
+    PointMass3Dof::pack_state(&st.rv, st.mass, &st.attitude, y);
     let derive = |sys: &mut PointMass3Dof, tt: f64, yy: &[f64]| Derived::new(&sys.sample(tt, t0, yy), &mission.body);
     // The phase's criteria, plus burn-out when engines burn.
     let mut criteria = phase.criteria.clone();
     let mut texts = phase.criteria_text.clone();
-    if dim == 7 {
+    if sys.powered() || guided_engines {
         criteria.push(Criterion { var: Var::Propellant, op: crate::phase::CrossOp::Reach, value: 0.0 });
         texts.push("propellant_kg reach 0 kg (burn-out)".into());
     }
@@ -582,7 +587,7 @@ fn fly_phase(
     let every = phase.guidance.as_ref().and_then(|g| g.every_s);
     let mut next_interrupt = every.map(|dt| t0 + dir * dt);
     let mut k_interrupt = 1u64;
-    let mut buf = [0.0; 7];
+    let mut buf = [0.0; FULL_DIM];
     let buf = &mut buf[..dim];
     let horizon = dir * f64::MAX;
     loop {
@@ -699,7 +704,7 @@ fn fly_phase(
                     return Ok(stop);
                 }
                 // A command changes the right-hand side: restart (multistep methods rebuild).
-                let mut yy = [0.0; 7];
+                let mut yy = [0.0; FULL_DIM];
                 yy[..dim].copy_from_slice(integ.y());
                 integ.start(&mut sys, tb, &yy[..dim]).map_err(|e| num_err(tb, e))?;
                 let d_now = derive(&mut sys, tb, &yy[..dim]);
@@ -855,7 +860,7 @@ fn locate_crossing(
     (a, ga, b, gb): (f64, f64, f64, f64),
     derive: &impl Fn(&mut PointMass3Dof, f64, &[f64]) -> Derived,
 ) -> Result<f64, IntegrateError> {
-    let mut buf = [0.0; 7];
+    let mut buf = [0.0; FULL_DIM];
     let dim = integ.dim();
     let buf = &mut buf[..dim];
     let (t_prev, t_end) = (integ.t_prev(), integ.t());

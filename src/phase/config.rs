@@ -212,4 +212,9 @@ pub struct Phase {
     pub steering_text: String,
     /// Guidance interrupts.
     pub guidance: Option<GuidanceConfig>,
+    /// Attitude set at the phase start before the law takes effect (not carried over).
+    #[serde(skip)]
+    pub attitude_init: Option<crate::steering::AttitudeInit>,
+    /// Whether the vehicle's ablation tables act in this phase.
+    pub ablation: bool,
 }

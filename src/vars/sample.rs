@@ -51,6 +51,14 @@ pub struct Sample {
     pub attitude: nalgebra::UnitQuaternion<f64>,
     /// Total angle of attack between body x and the air-relative velocity, rad.
     pub alpha_rad: f64,
+    /// Pitch angle of attack atan2(w, u) of the air-relative velocity (u, v, w) in body axes, rad.
+    pub alpha_pitch_rad: f64,
+    /// Yaw angle of attack atan2(v, u) of the air-relative velocity in body axes, rad.
+    pub alpha_yaw_rad: f64,
+    /// Aerodynamic reference area after ablation, m².
+    pub ref_area_m2: f64,
+    /// Magnitude of the normal- plus side-force acceleration, m/s².
+    pub lift_accel_m_s2: f64,
     /// Sensed (non-gravitational) acceleration in body axes, as an IMU measures it, m/s².
     pub sensed_accel_body_m_s2: Vector3<f64>,
 }
@@ -73,6 +81,10 @@ impl Sample {
             propellant_kg: 0.0,
             attitude: nalgebra::UnitQuaternion::identity(),
             alpha_rad: 0.0,
+            alpha_pitch_rad: 0.0,
+            alpha_yaw_rad: 0.0,
+            ref_area_m2: 0.0,
+            lift_accel_m_s2: 0.0,
             sensed_accel_body_m_s2: Vector3::zeros(),
         }
     }

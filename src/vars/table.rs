@@ -87,4 +87,8 @@ symbol_table! {
     Alpha => "alpha_deg", "deg", "total angle of attack: body x axis to the air-relative velocity", |d| d.s.alpha_rad.to_degrees();
     SensedAccel => "sensed_accel_m_s2", "m/s²", "magnitude of the sensed (non-gravitational) acceleration", |d| d.s.sensed_accel_body_m_s2.norm();
     AxialAccelG => "axial_accel_g", "g0", "sensed acceleration along body x in standard gravities", |d| d.s.sensed_accel_body_m_s2.x / crate::constants::G0_M_S2;
+    AlphaPitch => "alpha_pitch_deg", "deg", "pitch angle of attack atan2(w, u), air-relative velocity (u, v, w) in body axes", |d| d.s.alpha_pitch_rad.to_degrees();
+    AlphaYaw => "alpha_yaw_deg", "deg", "yaw angle of attack atan2(v, u), air-relative velocity in body axes", |d| d.s.alpha_yaw_rad.to_degrees();
+    RefArea => "ref_area_m2", "m²", "aerodynamic reference area after ablation losses", |d| d.s.ref_area_m2;
+    LiftAccel => "lift_accel_m_s2", "m/s²", "magnitude of the normal- plus side-force acceleration (CN, CY tables)", |d| d.s.lift_accel_m_s2;
 }

@@ -59,6 +59,16 @@ pub struct Engine {
     pub location_body_m: Vector3<f64>,
 }
 
+/// The thrust direction in body axes (unit) of an engine canted by `pitch_rad` and `yaw_rad`
+/// from body x: `(cos p·cos y, cos p·sin y, −sin p)`. Positive pitch cant points the thrust
+/// toward −z (nose up), positive yaw cant toward +y (right); the thrust components are
+/// T·cos p·cos y, T·cos p·sin y and −T·sin p.
+pub fn cant_direction(pitch_rad: f64, yaw_rad: f64) -> Unit<Vector3<f64>> {
+    let (sp, cp) = pitch_rad.sin_cos();
+    let (sy, cy) = yaw_rad.sin_cos();
+    Unit::new_normalize(Vector3::new(cp * cy, cp * sy, -sp))
+}
+
 /// What an engine delivers at one instant.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct EngineOutput {
@@ -66,8 +76,18 @@ pub struct EngineOutput {
     pub thrust_n: f64,
     /// Mass flow, kg/s (≥ 0).
     pub mass_flow_kg_s: f64,
-    /// Thrust force in body axes, N.
+    /// Thrust force in body axes, N (along the engine's `direction_body`).
     pub force_body_n: Vector3<f64>,
+    /// Where the force acts: the engine's location in body axes, m.
+    pub point_body_m: Vector3<f64>,
+}
+
+impl EngineOutput {
+    /// Moment of this thrust about the point `cg_body_m` (body axes), N·m: (point − cg) × F.
+    /// For 6DOF; a 3DOF point mass takes only the force.
+    pub fn moment_about_body_n_m(&self, cg_body_m: &Vector3<f64>) -> Vector3<f64> {
+        (self.point_body_m - cg_body_m).cross(&self.force_body_n)
+    }
 }
 
 impl Engine {
@@ -75,7 +95,7 @@ impl Engine {
     #[inline]
     pub fn output(&self, throttle: f64, p_ambient_pa: f64, lookup: &mut impl FnMut(Var) -> f64) -> EngineOutput {
         if throttle <= 0.0 {
-            return EngineOutput::default();
+            return EngineOutput { point_body_m: self.location_body_m, ..EngineOutput::default() };
         }
         let f = self.thrust_vac_n.as_ref().map(|q| q.value(lookup));
         let isp = self.isp_vac_s.as_ref().map(|q| q.value(lookup));
@@ -89,7 +109,12 @@ impl Engine {
         let f_vac = f_vac * throttle;
         let mdot = mdot * throttle;
         let thrust = (f_vac - self.exit_area_m2 * p_ambient_pa).max(0.0);
-        EngineOutput { thrust_n: thrust, mass_flow_kg_s: mdot, force_body_n: self.direction_body.into_inner() * thrust }
+        EngineOutput {
+            thrust_n: thrust,
+            mass_flow_kg_s: mdot,
+            force_body_n: self.direction_body.into_inner() * thrust,
+            point_body_m: self.location_body_m,
+        }
     }
 }
 
@@ -117,6 +142,23 @@ mod tests {
         assert!((out.mass_flow_kg_s - 1.0e6 / (300.0 * 9.806_65)).abs() < 1e-9);
         let half = engine(0.0).output(0.5, 0.0, &mut |_| 0.0);
         assert_eq!(half.thrust_n, 5.0e5);
-        assert_eq!(engine(0.0).output(0.0, 0.0, &mut |_| 0.0), EngineOutput::default());
+        assert_eq!(engine(0.0).output(0.0, 0.0, &mut |_| 0.0).force_body_n, Vector3::zeros());
+    }
+
+    /// A canted engine's thrust components are T·cos p·cos y, T·cos p·sin y, −T·sin p, and its
+    /// moment about the c.g. is (location − cg) × F, by hand.
+    #[test]
+    fn canted_engine_components_and_moment() {
+        let (p, y) = (2f64.to_radians(), -0.5f64.to_radians());
+        let e = Engine { direction_body: cant_direction(p, y), location_body_m: Vector3::new(-10.0, 0.0, 0.2), ..engine(0.0) };
+        let out = e.output(1.0, 0.0, &mut |_| 0.0);
+        let t = 1.0e6;
+        let want = Vector3::new(t * p.cos() * y.cos(), t * p.cos() * y.sin(), -t * p.sin());
+        assert!((out.force_body_n - want).norm() < 1e-9, "{:?} vs {want:?}", out.force_body_n);
+        let cg = Vector3::new(-4.0, 0.0, 0.0);
+        let r = Vector3::new(-6.0, 0.0, 0.2);
+        let f = want;
+        let m_hand = Vector3::new(r.y * f.z - r.z * f.y, r.z * f.x - r.x * f.z, r.x * f.y - r.y * f.x);
+        assert!((out.moment_about_body_n_m(&cg) - m_hand).norm() < 1e-6);
     }
 }

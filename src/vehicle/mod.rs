@@ -1,10 +1,14 @@
-//! Vehicle propulsion: engines with thrust, flow and specific impulse from constants or tables,
-//! the atmospheric pressure correction, throttle, and their force in body axes.
+//! Vehicle data: engines with thrust, flow and specific impulse from constants or tables, the
+//! atmospheric pressure correction, throttle, their location and orientation in the body and
+//! their force in body axes; aerodynamic normal- and side-force coefficients, centre of gravity
+//! and centres of pressure; ablation.
 //!
-//! An engine's tables take any variable of the symbol table as argument (most often
-//! `t_phase_s`, `alt_m` or `mach`); the dynamics evaluates those arguments and hands them in.
+//! Tables take any variable of the symbol table as argument (most often `t_phase_s`, `alt_m`,
+//! `mach` or `alpha_pitch_deg`); the dynamics evaluates those arguments and hands them in.
 //! This module does not integrate mass or orient the vehicle.
 
+mod aero;
 mod engine;
 
-pub use engine::{Engine, EngineOutput, Quantity};
+pub use aero::{Ablation, Aero};
+pub use engine::{cant_direction, Engine, EngineOutput, Quantity};
