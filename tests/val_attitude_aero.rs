@@ -410,7 +410,10 @@ fn regress_capsule_deorbit_deck() {
     assert!((axis.y.abs() - 1.0).abs() < 1e-9, "flip axis {axis:?}");
     let entry: Vec<&Derived> = c.points.iter().filter(|(p, _)| *p == 30).map(|(_, d)| d).collect();
     let (first, last) = (entry[0], entry.last().unwrap());
-    println!("entry mass {} -> {} kg, area {} -> {} m²", first.s.mass_kg, last.s.mass_kg, first.s.ref_area_m2, last.s.ref_area_m2);
+    println!(
+        "entry mass {} -> {} kg, area {} -> {} m²",
+        first.s.mass_kg, last.s.mass_kg, first.s.ref_area_m2, last.s.ref_area_m2
+    );
     assert!(last.s.mass_kg < first.s.mass_kg, "ablation removed no mass");
     assert!((Var::Propellant.eval(last) - Var::Propellant.eval(first)).abs() < 1e-9);
     assert!(last.s.ref_area_m2 < 4.0 && last.s.ref_area_m2 >= 3.96);

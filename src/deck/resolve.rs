@@ -175,7 +175,10 @@ pub fn resolve(
             let id = ph.id.to_string();
             return Err(cx.invalid(
                 &["phase", &id, "ablation"],
-                format!("phase {id} turns ablation on but vehicle `{}` has no [vehicle.{}.ablation] tables", v.name, v.name),
+                format!(
+                    "phase {id} turns ablation on but vehicle `{}` has no [vehicle.{}.ablation] tables",
+                    v.name, v.name
+                ),
             ));
         }
     }
@@ -1024,7 +1027,9 @@ fn resolve_steering(cx: &Ctx, key: &str, st: &SteeringInput) -> Result<(crate::s
         let Some(v) = v else { return Ok(Quantity::Constant(default)) };
         // The angle of attack follows from the attitude the law sets: it cannot be an argument.
         if let QuantityInput::Table(spec) = v {
-            if let Some(a) = spec.args.iter().find(|a| ["alpha_deg", "alpha_pitch_deg", "alpha_yaw_deg"].contains(&a.as_str())) {
+            if let Some(a) =
+                spec.args.iter().find(|a| ["alpha_deg", "alpha_pitch_deg", "alpha_yaw_deg"].contains(&a.as_str()))
+            {
                 return Err(cx.invalid(&path(k), format!("a steering table cannot take `{a}` as argument: the angle of attack follows from the attitude the law sets")));
             }
         }
@@ -1044,11 +1049,16 @@ fn resolve_steering(cx: &Ctx, key: &str, st: &SteeringInput) -> Result<(crate::s
     ];
     let takes_roll = ["pitch_program", "local_horizontal", "orbit_plane"].contains(&st.law.as_str());
     if st.roll_deg.is_some() && !takes_roll {
-        return Err(cx.invalid(&path("roll_deg"), format!("law `{}` takes no roll_deg (pitch_program, local_horizontal, orbit_plane do)", st.law)));
+        return Err(cx.invalid(
+            &path("roll_deg"),
+            format!("law `{}` takes no roll_deg (pitch_program, local_horizontal, orbit_plane do)", st.law),
+        ));
     }
     let rate_keys = st.roll_rate_deg_s.is_some() || st.pitch_rate_deg_s.is_some() || st.yaw_rate_deg_s.is_some();
     if rate_keys && st.law != "rate_tables" {
-        return Err(cx.invalid(&path("law"), format!("roll/pitch/yaw_rate_deg_s apply to law `rate_tables`, not `{}`", st.law)));
+        return Err(
+            cx.invalid(&path("law"), format!("roll/pitch/yaw_rate_deg_s apply to law `rate_tables`, not `{}`", st.law))
+        );
     }
     let law = match st.law.as_str() {
         "launch_vertical" => Steering::LaunchVertical,

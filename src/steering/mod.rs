@@ -179,7 +179,9 @@ pub enum DcmError {
         value: f64,
     },
     /// The rows are not orthonormal.
-    #[error("direction cosines are not orthonormal: largest |C·Cᵀ − I| entry is {deviation:.3e} (tolerance {tol:.0e})")]
+    #[error(
+        "direction cosines are not orthonormal: largest |C·Cᵀ − I| entry is {deviation:.3e} (tolerance {tol:.0e})"
+    )]
     NotOrthonormal {
         /// max |C·Cᵀ − I|.
         deviation: f64,
@@ -363,7 +365,16 @@ mod tests {
         q0: &'a UnitQuaternion<f64>,
     ) -> SteeringInput<'a> {
         static POLE: Vector3<f64> = Vector3::new(0.0, 0.0, 1.0);
-        SteeringInput { dt_s: 2.0, r_m: r, v_m_s: v, v_air_m_s: v, launch: lf, start: q0, pole: &POLE, integrated: None }
+        SteeringInput {
+            dt_s: 2.0,
+            r_m: r,
+            v_m_s: v,
+            v_air_m_s: v,
+            launch: lf,
+            start: q0,
+            pole: &POLE,
+            integrated: None,
+        }
     }
 
     /// Every law puts body x where its definition says, on cases with known answers.

@@ -50,14 +50,22 @@ impl Aero {
 
     /// Centre of gravity in body axes, m: `(cg_x, cg_offset_yaw, cg_offset_pitch)`.
     pub fn cg_body_m(&self, lookup: &mut impl FnMut(Var) -> f64) -> Vector3<f64> {
-        Vector3::new(opt(&self.cg_x_m, lookup), opt(&self.cg_offset_yaw_m, lookup), opt(&self.cg_offset_pitch_m, lookup))
+        Vector3::new(
+            opt(&self.cg_x_m, lookup),
+            opt(&self.cg_offset_yaw_m, lookup),
+            opt(&self.cg_offset_pitch_m, lookup),
+        )
     }
 
     /// Aerodynamic moment about the centre of gravity, body axes, N·m, for a body-axis
     /// aerodynamic force `f_body_n`: its z and x parts (normal force and axial drag) act at the
     /// pitch centre of pressure `(cp_pitch_x, 0, 0)`, its y part (side force) at the yaw centre
     /// of pressure `(cp_yaw_x, 0, 0)`. For the 6DOF equations; unused in 3DOF.
-    pub fn moment_about_cg_body_n_m(&self, f_body_n: &Vector3<f64>, lookup: &mut impl FnMut(Var) -> f64) -> Vector3<f64> {
+    pub fn moment_about_cg_body_n_m(
+        &self,
+        f_body_n: &Vector3<f64>,
+        lookup: &mut impl FnMut(Var) -> f64,
+    ) -> Vector3<f64> {
         let cg = self.cg_body_m(lookup);
         let cp_pitch = Vector3::new(opt(&self.cp_pitch_x_m, lookup), 0.0, 0.0);
         let cp_yaw = Vector3::new(opt(&self.cp_yaw_x_m, lookup), 0.0, 0.0);

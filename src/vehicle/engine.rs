@@ -150,7 +150,11 @@ mod tests {
     #[test]
     fn canted_engine_components_and_moment() {
         let (p, y) = (2f64.to_radians(), -0.5f64.to_radians());
-        let e = Engine { direction_body: cant_direction(p, y), location_body_m: Vector3::new(-10.0, 0.0, 0.2), ..engine(0.0) };
+        let e = Engine {
+            direction_body: cant_direction(p, y),
+            location_body_m: Vector3::new(-10.0, 0.0, 0.2),
+            ..engine(0.0)
+        };
         let out = e.output(1.0, 0.0, &mut |_| 0.0);
         let t = 1.0e6;
         let want = Vector3::new(t * p.cos() * y.cos(), t * p.cos() * y.sin(), -t * p.sin());
