@@ -197,7 +197,7 @@ fn val_engine_offset_makes_thrust_moment() {
             "phase.1.engines_on=true".into(),
             "phase.1.duration_s=2.0".into(),
             "vehicle.body.rigid_body.euler_ned_deg=[0.0, 0.0, 0.0]".into(),
-            format!("vehicle.body.rigid_body.cg_body_m=[0.0, 0.0, {cg_z:?}]"),
+            format!("vehicle.body.cg_offset_pitch_m={cg_z:?}"),
         ];
         let points = fly(&base, &set);
         let end = points.last().unwrap();

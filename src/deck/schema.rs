@@ -83,14 +83,38 @@ pub struct VehicleInput {
     #[serde(default)]
     pub engines: Vec<EngineInput>,
     pub initial: InitialInput,
+    /// Normal-force coefficient (along −z body).
+    #[serde(default)]
+    pub cn: Option<QuantityInput>,
+    /// Side-force coefficient (along +y body).
+    #[serde(default)]
+    pub cy: Option<QuantityInput>,
+    /// Centre of gravity along body x, m (6DOF only).
+    #[serde(default)]
+    pub cg_x_m: Option<QuantityInput>,
+    /// Centre-of-gravity offset in pitch (body z), m (6DOF only).
+    #[serde(default)]
+    pub cg_offset_pitch_m: Option<QuantityInput>,
+    /// Centre-of-gravity offset in yaw (body y), m (6DOF only).
+    #[serde(default)]
+    pub cg_offset_yaw_m: Option<QuantityInput>,
+    /// Centre of pressure in the pitch plane, body x, m (6DOF only).
+    #[serde(default)]
+    pub cp_pitch_x_m: Option<QuantityInput>,
+    /// Centre of pressure in the yaw plane, body x, m (6DOF only).
+    #[serde(default)]
+    pub cp_yaw_x_m: Option<QuantityInput>,
+    /// `[vehicle.NAME.ablation]`: mass and area loss tables.
+    #[serde(default)]
+    pub ablation: Option<AblationInput>,
     /// Mass properties and initial rotation for 6DOF phases.
     #[serde(default)]
     pub rigid_body: Option<RigidBodyInput>,
 }
 
 /// `[vehicle.NAME.rigid_body]`: inertia about the c.g. in body axes (products with the
-/// `∫xy dm` sign), the c.g. relative to the moment reference point, the initial attitude
-/// relative to local NED and the initial body rates.
+/// `∫xy dm` sign), the initial attitude relative to local NED and the initial body rates (the
+/// c.g. is the vehicle's `cg_x_m`, `cg_offset_pitch_m`, `cg_offset_yaw_m`).
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RigidBodyInput {
@@ -100,7 +124,6 @@ pub struct RigidBodyInput {
     pub ixy_kg_m2: Option<QuantityInput>,
     pub ixz_kg_m2: Option<QuantityInput>,
     pub iyz_kg_m2: Option<QuantityInput>,
-    pub cg_body_m: Option<[f64; 3]>,
     /// Yaw, pitch, roll (3-2-1) relative to local geodetic North-East-Down, deg.
     pub euler_ned_deg: Option<[f64; 3]>,
     /// Or the attitude as a unit quaternion [w, x, y, z] body → local NED.
@@ -129,6 +152,14 @@ pub struct AeroMomentsInput {
     pub cnr_per_rad: Option<f64>,
 }
 
+/// `[vehicle.NAME.ablation]`: `mass_rate_kg_s` (≥ 0) and optional `area_loss_m2`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AblationInput {
+    pub mass_rate_kg_s: QuantityInput,
+    pub area_loss_m2: Option<QuantityInput>,
+}
+
 /// A number or a table of variables.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(untagged)]
@@ -151,6 +182,12 @@ pub struct EngineInput {
     pub direction_body: Option<[f64; 3]>,
     #[serde(default)]
     pub location_body_m: Option<[f64; 3]>,
+    /// Thrust misalignment from body x in pitch (toward −z), deg; excludes `direction_body`.
+    #[serde(default)]
+    pub cant_pitch_deg: Option<f64>,
+    /// Thrust misalignment from body x in yaw (toward +y), deg.
+    #[serde(default)]
+    pub cant_yaw_deg: Option<f64>,
 }
 
 /// `steering = { law = "...", … }`.
@@ -160,9 +197,23 @@ pub struct SteeringInput {
     pub law: String,
     pub pitch_deg: Option<QuantityInput>,
     pub yaw_deg: Option<QuantityInput>,
-    pub roll_deg: Option<f64>,
+    pub roll_deg: Option<QuantityInput>,
     pub az_deg: Option<QuantityInput>,
     pub rates_deg_s: Option<[f64; 3]>,
+    /// `rate_tables`: rates about body x, y, z, deg/s (numbers or tables).
+    pub roll_rate_deg_s: Option<QuantityInput>,
+    pub pitch_rate_deg_s: Option<QuantityInput>,
+    pub yaw_rate_deg_s: Option<QuantityInput>,
+}
+
+/// `attitude_init = { align = "launch_vertical" | "inertial_velocity" | "relative_velocity" }`
+/// or `attitude_init = { body_axes = [[x], [y], [z]] }` (rows: body axes in the integration
+/// frame).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AttitudeInitInput {
+    pub align: Option<String>,
+    pub body_axes: Option<[[f64; 3]; 3]>,
 }
 
 /// A bool for every engine, or one per engine.
@@ -271,6 +322,10 @@ pub struct PhaseInput {
     pub guidance: Option<GuidanceInput>,
     /// Degrees of freedom: 3 (point mass, attitude from steering) or 6 (rigid body).
     pub dof: Option<u8>,
+    /// Attitude at the phase start (applies to this phase only).
+    pub attitude_init: Option<AttitudeInitInput>,
+    /// Whether the vehicle's ablation tables act (carries over; default false).
+    pub ablation: Option<bool>,
 }
 
 /// `guidance = { every_s = 1.0, at_phase_start = true, timeout_s = 5.0, on_timeout = "abort" }`;

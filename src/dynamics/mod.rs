@@ -11,5 +11,5 @@ pub mod rigid_body;
 pub mod six_dof;
 
 pub use forces::{build_forces, CentralGravity, DynamicsError, Forces, RunContext, ThirdBody};
-pub use point_mass::{PointMass3Dof, Propulsion};
+pub use point_mass::{PointMass3Dof, Propulsion, ABLATED_INDEX, FULL_DIM, MASS_INDEX, QUAT_INDEX};
 pub use six_dof::{Flight, RigidBody};

@@ -83,6 +83,12 @@ pub struct Vehicle {
     /// Rigid-body data for 6DOF phases (`None`: the vehicle flies 3DOF only).
     #[serde(skip)]
     pub rigid_body: Option<crate::dynamics::six_dof::config::RigidBodyConfig>,
+    /// Normal- and side-force coefficients, centre of gravity and centres of pressure.
+    #[serde(skip)]
+    pub aero: crate::vehicle::Aero,
+    /// Ablative mass and area loss (acts in phases with `ablation = true`).
+    #[serde(skip)]
+    pub ablation: Option<crate::vehicle::Ablation>,
 }
 
 /// Output requests.

@@ -538,6 +538,12 @@ fn fly_phase(
     let forces = build_forces(&phase.forces, &mission.body).map_err(|e| model_err(t0, e))?;
     let mut tr = PointMass3Dof::new(&mission.body, &forces, env.ctx, st.mass, &vehicle.cd, vehicle.area_m2);
     tr.t_phase_start_s = t0;
+    tr.aero = Some(&vehicle.aero);
+    tr.ablation = vehicle.ablation.as_ref().filter(|_| phase.ablation);
+    if let Some(init) = &phase.attitude_init {
+        let (r, v) = (Vector3::new(st.rv[0], st.rv[1], st.rv[2]), Vector3::new(st.rv[3], st.rv[4], st.rv[5]));
+        st.attitude = init.attitude(&st.launch, &r, &v, &mission.body.relative_velocity(&r, &v));
+    }
     tr.propellant_start_kg = st.propellant;
     tr.prop = Some(Propulsion {
         engines: &vehicle.engines,
@@ -557,17 +563,16 @@ fn fly_phase(
     let dim = if phase.six_dof {
         DIM_6DOF
     } else if guided_engines {
-        7
+        sys.dim().max(7)
     } else {
         sys.dim()
     };
     let mut y = [0.0; DIM_6DOF];
-    y[..6].copy_from_slice(&st.rv);
-    y[6] = st.mass;
-    if phase.six_dof {
-        set_rotation(&mut y, &st.attitude, &st.omega_body_rad_s);
-    }
     let y = &mut y[..dim];
+    PointMass3Dof::pack_state(&st.rv, st.mass, &st.attitude, y);
+    if phase.six_dof {
+        set_rotation(y, &st.attitude, &st.omega_body_rad_s);
+    }
     let derive = |sys: &mut Flight, tt: f64, yy: &[f64]| Derived::new(&sys.sample(tt, t0, yy), &mission.body);
     // The phase's criteria, plus burn-out when engines burn.
     let mut criteria = phase.criteria.clone();

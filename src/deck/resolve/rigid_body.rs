@@ -66,7 +66,6 @@ pub(super) fn resolve_rigid_body(
         }
         Ok(Vector3::from(v))
     };
-    let cg_body_m = vec3("cg_body_m", r.cg_body_m)?;
     if r.euler_ned_deg.is_some() && r.quat_ned.is_some() {
         return Err(cx.invalid(&path("quat_ned"), "give either `euler_ned_deg` or `quat_ned`, not both"));
     }
@@ -119,7 +118,6 @@ pub(super) fn resolve_rigid_body(
     };
     let cfg = RigidBodyConfig {
         inertia,
-        cg_body_m,
         aero,
         initial: InitialRotation { euler_ned_rad, rates_rad_s: rates.into(), rates_relative_to },
     };

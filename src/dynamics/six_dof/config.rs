@@ -118,14 +118,12 @@ pub struct InitialRotation {
     pub rates_relative_to: RatesRelativeTo,
 }
 
-/// A vehicle's rigid-body data for 6DOF phases.
+/// A vehicle's rigid-body data for 6DOF phases. The c.g. and centres of pressure are the
+/// vehicle's (`crate::vehicle::Aero`); moments are taken about that c.g.
 #[derive(Debug, Clone)]
 pub struct RigidBodyConfig {
     /// Inertia tensor about the c.g., body axes.
     pub inertia: InertiaModel,
-    /// Position of the c.g. relative to the aerodynamic moment reference point (the body
-    /// origin), body axes, m. Engine locations are relative to the same origin.
-    pub cg_body_m: Vector3<f64>,
     /// Aerodynamic moment coefficients.
     pub aero: AeroMoments,
     /// Initial attitude and rates.
@@ -136,6 +134,6 @@ impl RigidBodyConfig {
     /// Check the mass properties at the vehicle's initial `mass_kg` and state of the tables
     /// (`lookup` answers [`INERTIA_TABLE_ARGS`]): positive-definite, symmetric, triangle rule.
     pub fn check(&self, mass_kg: f64, lookup: &mut impl FnMut(Var) -> f64) -> Result<MassProperties, InertiaError> {
-        MassProperties::new(mass_kg, self.inertia.tensor(lookup), self.cg_body_m)
+        MassProperties::new(mass_kg, self.inertia.tensor(lookup), Vector3::zeros())
     }
 }

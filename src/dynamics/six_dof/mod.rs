@@ -3,8 +3,8 @@
 //!
 //! [`Flight`] is what the sequencer integrates: a 3DOF phase uses its translational part
 //! alone; a 6DOF phase adds [`RigidBody`]. The 6DOF state is
-//! `[r (3, m), v (3, m/s), m (kg), q (4: w, x, y, z, body → integration frame), ω (3, rad/s)]`
-//! with ω the body rate relative to inertial space in body axes. The integration frame is
+//! `[r (3, m), v (3, m/s), m (kg), m_ablated (kg), q (4: w, x, y, z, body → integration
+//! frame), ω (3, rad/s)]` (the 3DOF full layout of [`super::FULL_DIM`] plus ω) with ω the body rate relative to inertial space in body axes. The integration frame is
 //! inertial, so Euler's equations `ω̇ = I⁻¹ (M − ω × I ω − İ ω)` hold as written: the rotating
 //! Earth enters only through the air-relative velocity (aerodynamics) and the outputs relative
 //! to the Earth (Euler angles from local NED, Earth-relative rates), never as a fictitious
@@ -26,18 +26,20 @@ use super::point_mass::Eval;
 use super::rigid_body::{angular_acceleration, quat_derivative, InertiaError, MassProperties};
 use super::PointMass3Dof;
 use crate::integrate::OdeSystem;
-use crate::vars::{Sample, Var};
+use crate::vars::{Derived, Sample, Var};
 use config::RigidBodyConfig;
 use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
 
 /// Length of the 6DOF state vector.
-pub const DIM_6DOF: usize = 14;
+pub const DIM_6DOF: usize = super::FULL_DIM + 3;
 /// Index of the mass in the state.
-const MASS: usize = 6;
+const MASS: usize = super::MASS_INDEX;
+/// Index of the ablated mass in the state.
+const ABLATED: usize = super::ABLATED_INDEX;
 /// Index of the quaternion's scalar part in the state.
-const QUAT: usize = 7;
+const QUAT: usize = super::QUAT_INDEX;
 /// Index of the body rate p in the state.
-const OMEGA: usize = 11;
+const OMEGA: usize = super::FULL_DIM;
 /// Time step of the central difference that gives İ from inertia tables, s.
 const INERTIA_RATE_STEP_S: f64 = 1e-3;
 
@@ -53,7 +55,7 @@ impl<'a> RigidBody<'a> {
     /// The rotational model of `cfg`; constant inertia is inverted here once.
     pub fn new(cfg: &'a RigidBodyConfig, mass_kg: f64) -> Result<Self, InertiaError> {
         let fixed = if cfg.inertia.is_constant() {
-            Some(MassProperties::new(mass_kg, cfg.inertia.tensor(&mut |_| 0.0), cfg.cg_body_m)?)
+            Some(MassProperties::new(mass_kg, cfg.inertia.tensor(&mut |_| 0.0), Vector3::zeros())?)
         } else {
             None
         };
@@ -102,7 +104,7 @@ pub fn state_rates(y: &[f64]) -> Vector3<f64> {
 }
 
 impl<'a> Flight<'a> {
-    /// Dimension of the state vector: 14 in 6DOF, else that of the translational model.
+    /// Dimension of the state vector: [`DIM_6DOF`] in 6DOF, else that of the translational model.
     pub fn dim(&self) -> usize {
         if self.rigid.is_some() {
             DIM_6DOF
@@ -118,11 +120,11 @@ impl<'a> Flight<'a> {
         }
         let q = state_attitude(y);
         self.tr.attitude_state = Some(q);
-        let mut s = self.tr.sample(t_s, t_phase_start_s, &y[..MASS + 1]);
+        let mut s = self.tr.sample(t_s, t_phase_start_s, &y[..ABLATED + 1]);
         let fault = self.tr.fault.take();
-        let e = self.tr.evaluate(t_s, &y[..MASS + 1], true);
+        let e = self.tr.evaluate(t_s, &y[..ABLATED + 1], true);
         let omega = state_rates(y);
-        if let Some(m) = self.moments(t_s, y[MASS], &omega, &e) {
+        if let Some(m) = self.moments(t_s, y, &e) {
             s.aero_force_body_n = m.aero_force_body_n;
             s.aero_moment_body_nm = m.aero_moment_cg_nm;
         }
@@ -131,50 +133,61 @@ impl<'a> Flight<'a> {
         s
     }
 
-    /// Aerodynamic and thrust moments about the c.g. (`None` outside 6DOF).
+    /// Aerodynamic and thrust moments about the c.g. (`None` outside 6DOF) for state `y`.
+    /// The c.g. and the centres of pressure are the vehicle's (`cg_x_m`, `cg_offset_*`,
+    /// `cp_*_x_m`); the coefficient moments act about the body origin.
     #[inline]
-    fn moments(&self, t: f64, mass: f64, omega: &Vector3<f64>, e: &Eval) -> Option<Moments> {
+    fn moments(&self, t: f64, y: &[f64], e: &Eval) -> Option<Moments> {
         let rb = self.rigid.as_ref()?;
-        let cfg = rb.cfg;
+        let mass = y[MASS];
+        let omega = state_rates(y);
         let inv = e.attitude.inverse();
         let v_air_body = inv * e.v_air_m_s;
-        let aero_force_body_n = inv * (e.drag_m_s2 * mass);
+        let aero_force_body_n = inv * ((e.drag_m_s2 + e.lift_m_s2) * mass);
         let airspeed = v_air_body.norm();
         let qbar = 0.5 * e.air.density_kg_m3 * airspeed * airspeed;
-        let mut m_ref = Vector3::zeros();
-        let a = &cfg.aero;
-        if qbar > 0.0 && a.any() {
-            let mach = if e.air.speed_of_sound_m_s > 0.0 { airspeed / e.air.speed_of_sound_m_s } else { 0.0 };
-            let t0 = self.tr.t_phase_start_s;
-            let mut lookup = |var: Var| -> f64 {
-                match var {
-                    Var::TimeS => t,
-                    Var::PhaseTimeS => t - t0,
-                    Var::Mass => mass,
-                    Var::Mach => mach,
-                    Var::Airspeed => airspeed,
-                    Var::DynPressure => qbar,
-                    Var::Aoa => v_air_body.z.atan2(v_air_body.x).to_degrees(),
-                    Var::Alpha => v_air_body.yz().norm().atan2(v_air_body.x).to_degrees(),
-                    Var::Beta => (v_air_body.y / airspeed).clamp(-1.0, 1.0).asin().to_degrees(),
-                    Var::RollRate => omega.x.to_degrees(),
-                    Var::PitchRate => omega.y.to_degrees(),
-                    Var::YawRate => omega.z.to_degrees(),
-                    _ => f64::NAN,
+        let mach = if e.air.speed_of_sound_m_s > 0.0 { airspeed / e.air.speed_of_sound_m_s } else { 0.0 };
+        let t0 = self.tr.t_phase_start_s;
+        let body = self.tr.body;
+        let mut lookup = |var: Var| -> f64 {
+            match var {
+                Var::TimeS => t,
+                Var::PhaseTimeS => t - t0,
+                Var::Mass => mass,
+                Var::Mach => mach,
+                Var::Airspeed => airspeed,
+                Var::DynPressure => qbar,
+                Var::RefArea => e.area_m2,
+                Var::Alpha => e.aoa_rad[0].to_degrees(),
+                Var::AlphaPitch => e.aoa_rad[1].to_degrees(),
+                Var::AlphaYaw => e.aoa_rad[2].to_degrees(),
+                Var::Beta if airspeed > 0.0 => (v_air_body.y / airspeed).clamp(-1.0, 1.0).asin().to_degrees(),
+                Var::RollRate => omega.x.to_degrees(),
+                Var::PitchRate => omega.y.to_degrees(),
+                Var::YawRate => omega.z.to_degrees(),
+                other => {
+                    let r = Vector3::new(y[0], y[1], y[2]);
+                    let v = Vector3::new(y[3], y[4], y[5]);
+                    other.eval(&Derived::new(&Sample::kinematic(t, t0, r, v, mass), body))
                 }
-            };
-            let s_ref = self.tr.area_m2;
+            }
+        };
+        let mut m_ref = Vector3::zeros();
+        let a = &rb.cfg.aero;
+        if qbar > 0.0 && a.any() {
             let (b, c) = (a.span_m, a.chord_m);
             let (hb, hc) = (b / (2.0 * airspeed), c / (2.0 * airspeed));
             let (p, q, r) = (omega.x, omega.y, omega.z);
             let cl = a.cl.value(&mut lookup) + a.clp_per_rad * p * hb + a.clr_per_rad * r * hb;
             let cm = a.cm.value(&mut lookup) + a.cmq_per_rad * q * hc;
             let cn = a.cn.value(&mut lookup) + a.cnp_per_rad * p * hb + a.cnr_per_rad * r * hb;
-            m_ref = Vector3::new(b * cl, c * cm, b * cn) * (qbar * s_ref);
+            m_ref = Vector3::new(b * cl, c * cm, b * cn) * (qbar * e.area_m2);
         }
-        let cg = cfg.cg_body_m;
-        // M_cg = M_ref + (r_ref − r_cg) × F with the reference point at the body origin.
-        let aero_moment_cg_nm = m_ref - cg.cross(&aero_force_body_n);
+        let (cg, force_moment) = match self.tr.aero {
+            Some(v) => (v.cg_body_m(&mut lookup), v.moment_about_cg_body_n_m(&aero_force_body_n, &mut lookup)),
+            None => (Vector3::zeros(), Vector3::zeros()),
+        };
+        let aero_moment_cg_nm = m_ref + force_moment;
         let thrust_body = inv * e.thrust_inertial_n;
         let thrust_cg = e.thrust_moment_origin_body_nm - cg.cross(&thrust_body);
         Some(Moments { aero_force_body_n, aero_moment_cg_nm, total_cg_nm: aero_moment_cg_nm + thrust_cg })
@@ -196,7 +209,7 @@ impl<'a> Flight<'a> {
         };
         let h = INERTIA_RATE_STEP_S;
         let rate: Matrix3<f64> = (at(h) - at(-h)) / (2.0 * h);
-        MassProperties::new(mass, at(0.0), rb.cfg.cg_body_m)?.with_inertia_rate(rate)
+        MassProperties::new(mass, at(0.0), Vector3::zeros())?.with_inertia_rate(rate)
     }
 }
 
@@ -210,14 +223,15 @@ impl OdeSystem for Flight<'_> {
         let q = state_attitude(y);
         self.tr.attitude_state = Some(q);
         let need_air = rb.cfg.aero.any();
-        let e = self.tr.evaluate(t, &y[..MASS + 1], need_air);
+        let e = self.tr.evaluate(t, &y[..ABLATED + 1], need_air);
         dydt[..3].copy_from_slice(&y[3..6]);
         dydt[3] = e.accel_m_s2.x;
         dydt[4] = e.accel_m_s2.y;
         dydt[5] = e.accel_m_s2.z;
-        dydt[MASS] = -e.mass_flow_kg_s;
+        dydt[MASS] = -(e.mass_flow_kg_s + e.ablation_kg_s);
+        dydt[ABLATED] = e.ablation_kg_s;
         let omega = state_rates(y);
-        let moments = self.moments(t, y[MASS], &omega, &e).expect("6DOF phase");
+        let moments = self.moments(t, y, &e).expect("6DOF phase");
         let rb = self.rigid.as_ref().expect("6DOF phase");
         let w_dot = match &rb.fixed {
             Some(mp) => angular_acceleration(&omega, &moments.total_cg_nm, mp),
