@@ -22,6 +22,8 @@ pub mod frame;
 pub mod integrate;
 /// Rust mirrors of the mats_msgs interface package and the standard ROS types, with CDR.
 pub mod interface;
+/// The targeting iterator (Newton–Raphson) and the extremum search over deck inputs.
+pub mod iterate;
 /// Missions: configuration and the run loop.
 pub mod mission;
 /// NASA NESC atmospheric check cases: reference envelopes and comparison.

@@ -144,10 +144,31 @@ fn file_name(p: &Path) -> String {
     p.file_name().map_or_else(|| p.display().to_string(), |f| f.to_string_lossy().into_owned())
 }
 
+/// Load the deck; when it has an `[iterate]` section, solve it first and return the mission
+/// with the solution's overrides appended (so the recording reproduces it), the overrides and
+/// the iteration report. A search that does not converge is an error (the report is printed).
+fn solve_iterator(args: &RunArgs, deck_text: &str) -> Result<(Mission, Vec<String>, Option<String>)> {
+    let deck = args.deck.as_path();
+    let name = file_name(deck);
+    let mission = mats::deck::load_str_in(deck_text, &name, &args.overrides, deck.parent())?;
+    if mission.iterate.is_none() {
+        return Ok((mission, args.overrides.clone(), None));
+    }
+    let solution = mats::iterate::solve(&mission, &name, deck.parent())?;
+    eprint!("{}", solution.report);
+    if !solution.converged {
+        anyhow::bail!("the iterator did not converge in {} trajectories", solution.trajectories);
+    }
+    let mut overrides = args.overrides.clone();
+    overrides.extend(solution.overrides.iter().cloned());
+    let mission = mats::deck::load_str_in(deck_text, &name, &overrides, deck.parent())?;
+    Ok((mission, overrides, Some(solution.report)))
+}
+
 fn run(args: &RunArgs, stop: &Arc<AtomicBool>) -> Result<()> {
     let deck = args.deck.as_path();
     let deck_text = std::fs::read_to_string(deck).with_context(|| format!("cannot read deck {}", deck.display()))?;
-    let mission = mats::deck::load_str_in(&deck_text, &file_name(deck), &args.overrides, deck.parent())?;
+    let (mission, overrides, iteration) = solve_iterator(args, &deck_text)?;
     let stem = deck.file_stem().map_or_else(|| "mission".into(), |s| s.to_string_lossy().into_owned());
     let dir = args.out.clone().unwrap_or_else(|| Path::new("out").join(&stem));
     std::fs::create_dir_all(&dir).with_context(|| format!("creating output directory {}", dir.display()))?;
@@ -155,6 +176,9 @@ fn run(args: &RunArgs, stop: &Arc<AtomicBool>) -> Result<()> {
         let p = dir.join(name);
         Ok(BufWriter::new(File::create(&p).with_context(|| format!("creating {}", p.display()))?))
     };
+    if let Some(report) = &iteration {
+        create("iterate.txt")?.write_all(report.as_bytes())?;
+    }
     let header = mats::deck::header_print(&mission);
     create("header.txt")?.write_all(header.as_bytes())?;
     let mut print_out = create("print.txt")?;
@@ -165,7 +189,7 @@ fn run(args: &RunArgs, stop: &Arc<AtomicBool>) -> Result<()> {
     let record_path = (!args.no_record).then(|| args.record.clone().unwrap_or_else(|| dir.join("run.mcap")));
     let mut recorder = match &record_path {
         Some(path) => {
-            let info = recording_info(deck, &deck_text, &mission, &args.overrides);
+            let info = recording_info(deck, &deck_text, &mission, &overrides);
             let rec = Recorder::create(path, &info)?;
             Some(RecorderSink::new(rec, &mission, &SinkOptions::default())?)
         }

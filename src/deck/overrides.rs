@@ -42,6 +42,20 @@ pub fn apply(text: &str, overrides: &[String]) -> Result<String, DeckError> {
     Ok(doc.to_string())
 }
 
+/// The number written at dotted `path` in deck text (tables and inline tables), if any.
+pub fn read_number(text: &str, path: &str) -> Option<f64> {
+    let doc: DocumentMut = text.parse().ok()?;
+    let mut item: &Item = doc.as_item();
+    for k in path.split('.').map(str::trim) {
+        item = item.get(k)?;
+    }
+    match item.as_value()? {
+        Value::Float(f) => Some(*f.value()),
+        Value::Integer(i) => Some(*i.value() as f64),
+        _ => None,
+    }
+}
+
 fn parse_value(s: &str) -> Value {
     s.parse::<Value>().unwrap_or_else(|_| Value::from(s))
 }
@@ -65,6 +79,15 @@ mod tests {
         let out = apply(t, &["vehicle.s.initial.pad.lat_deg=28.5".into()]).unwrap();
         let v: toml::Table = out.parse().unwrap();
         assert_eq!(v["vehicle"]["s"]["initial"]["pad"]["lat_deg"].as_float(), Some(28.5));
+    }
+
+    #[test]
+    fn reads_numbers_in_tables_and_inline_tables() {
+        let t = "[phase.20]\nstep_s = 10\nsteering = { law = \"x\", pitch_deg = 12.5 }\n";
+        assert_eq!(read_number(t, "phase.20.step_s"), Some(10.0));
+        assert_eq!(read_number(t, "phase.20.steering.pitch_deg"), Some(12.5));
+        assert_eq!(read_number(t, "phase.20.steering.law"), None);
+        assert_eq!(read_number(t, "phase.30.step_s"), None);
     }
 
     #[test]

@@ -5,6 +5,7 @@ use super::locate::locate;
 use super::schema::*;
 use super::{DeckError, Location};
 
+mod iterate;
 mod rigid_body;
 use crate::body::{CentralBody, Ellipsoid};
 use crate::env::ephemeris::Body;
@@ -186,6 +187,8 @@ pub fn resolve(
         }
     }
     let output = resolve_output(&cx, input.output.as_ref())?;
+    let iterate =
+        input.iterate.as_ref().map(|it| iterate::resolve_iterate(&cx, it, &phases, &vehicle_names)).transpose()?;
     Ok(Mission {
         name: input.mission.name.clone(),
         epoch_text: input.mission.epoch.trim().to_owned(),
@@ -199,6 +202,7 @@ pub fn resolve(
         deck_text: String::new(),
         overrides: Vec::new(),
         commands: resolve_commands(&cx, &input.command)?,
+        iterate,
         spk_path: input.ephemeris.as_ref().and_then(|e| e.spk.as_ref()).map(|p| {
             let p = std::path::PathBuf::from(p);
             match base_dir {

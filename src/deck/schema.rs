@@ -21,6 +21,57 @@ pub struct DeckInput {
     pub command: Vec<CommandInput>,
     pub vehicle: BTreeMap<String, VehicleInput>,
     pub phase: BTreeMap<String, PhaseInput>,
+    /// The targeting iterator or extremum search.
+    #[serde(default)]
+    pub iterate: Option<IterateInput>,
+}
+
+/// `[iterate]`: vary deck inputs to meet goals (Newton–Raphson) or to maximise or minimise
+/// one variable (extremum search).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct IterateInput {
+    pub max_trajectories: Option<u32>,
+    pub print_partials: Option<bool>,
+    pub vary: Vec<VaryInput>,
+    #[serde(default)]
+    pub goal: Vec<GoalInput>,
+    pub extremum: Option<ExtremumInput>,
+}
+
+/// `[[iterate.vary]]`: a numeric deck input by its `--set` path; `max_step` defaults to
+/// 1000 perturbations.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VaryInput {
+    pub path: String,
+    pub perturbation: f64,
+    pub start: Option<f64>,
+    pub min: Option<f64>,
+    pub max: Option<f64>,
+    pub max_step: Option<f64>,
+}
+
+/// `[[iterate.goal]]`: `var` at the end of `phase` (or the vehicle's final state) = `value`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GoalInput {
+    pub var: String,
+    pub phase: Option<u32>,
+    pub vehicle: Option<String>,
+    pub value: f64,
+    pub tol: f64,
+}
+
+/// `[iterate.extremum]`: maximise or minimise `var` at the end of `phase`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ExtremumInput {
+    pub var: String,
+    pub phase: Option<u32>,
+    pub vehicle: Option<String>,
+    pub sense: String,
+    pub tol: f64,
 }
 
 /// `[mission]`.

@@ -189,8 +189,9 @@ mod tests {
     /// One goal, two variables (under-determined): the minimum-norm correction from the start.
     #[test]
     fn under_determined_takes_minimum_norm_step() {
-        let res = solve(&[0.0, 0.0], &[b(1e-3), b(1e-3)], 20, |x: &[f64]| Ok::<_, ()>(vec![(x[0] + x[1] - 2.0) / 1e-9]))
-            .unwrap();
+        let res =
+            solve(&[0.0, 0.0], &[b(1e-3), b(1e-3)], 20, |x: &[f64]| Ok::<_, ()>(vec![(x[0] + x[1] - 2.0) / 1e-9]))
+                .unwrap();
         assert!(res.converged);
         assert!((res.x[0] - 1.0).abs() < 1e-6 && (res.x[1] - 1.0).abs() < 1e-6, "{:?}", res.x);
     }

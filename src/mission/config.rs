@@ -138,6 +138,9 @@ pub struct Mission {
     pub commands: Vec<crate::cosim::Command>,
     /// JPL SPK kernel for third bodies and the Sun; `None` uses the embedded analytic Sun and Moon.
     pub spk_path: Option<std::path::PathBuf>,
+    /// The targeting iterator or extremum search of the deck's `[iterate]` section.
+    #[serde(skip)]
+    pub iterate: Option<crate::iterate::IterateConfig>,
 }
 
 impl Mission {
