@@ -113,6 +113,9 @@ pub fn header_print(m: &Mission) -> String {
             GravityConfig::Harmonics { field, degree, order, .. } => {
                 format!("spherical harmonics `{field}` {degree} x {order}")
             }
+            GravityConfig::Triaxial { c20, c22, r_ref_m } => {
+                format!("triaxial C20 = {c20:e}, C22 = {c22:e}, R = {r_ref_m} m (body-fixed)")
+            }
         };
         let _ = writeln!(s, "  gravity              {g}");
         let a = &p.forces.atmosphere;

@@ -6,7 +6,7 @@ use super::schema::*;
 use super::{DeckError, Location};
 use crate::body::{CentralBody, Ellipsoid};
 use crate::env::ephemeris::Body;
-use crate::env::gravity::ZonalSet;
+use crate::env::gravity::{GravityField, MoonTriaxial, ZonalSet};
 use crate::frame::{B1950Realisation, EarthRotation, InertialFrames};
 use crate::integrate::{Method, StepControl};
 use crate::mission::{InitialState, IntegrationFrame, Mission, OutputConfig, Vehicle};
@@ -147,8 +147,9 @@ pub fn resolve(
             ));
         }
     };
-    let mut body = resolve_body(&cx, input.mission.central_body.as_deref(), input.central_body.as_ref())?;
-    if input.central_body.as_ref().and_then(|b| b.greenwich_angle_deg).is_none() {
+    let mut body =
+        resolve_body(&cx, input.mission.central_body.as_deref(), input.central_body.as_ref(), &epoch, frame)?;
+    if body.id == Body::Earth && input.central_body.as_ref().and_then(|b| b.greenwich_angle_deg).is_none() {
         // θ0 from GMST at the epoch, carried into the integration frame (0 for greenwich).
         let frames = InertialFrames::new(B1950Realisation::Fk4);
         let rot = EarthRotation::from_gmst(&frames, frame, &epoch, 0.0, body.rotation.rate_rad_s).map_err(|e| {
@@ -193,18 +194,41 @@ pub fn resolve(
     })
 }
 
-fn resolve_body(cx: &Ctx, name: Option<&str>, b: Option<&CentralBodyInput>) -> Result<CentralBody, DeckError> {
-    let name = name.unwrap_or("earth");
-    if name != "earth" {
-        let s = suggest(name, ["earth"]);
-        let hint = s.first().map(|s| format!("; did you mean `{s}`?")).unwrap_or_default();
-        return Err(cx.invalid(
-            &["mission", "central_body"],
-            format!("unknown central body `{name}` (this build flies about: earth){hint}"),
-        ));
-    }
-    let mut body = CentralBody::earth_wgs84();
+fn resolve_body(
+    cx: &Ctx,
+    name: Option<&str>,
+    b: Option<&CentralBodyInput>,
+    epoch: &hifitime::Epoch,
+    frame: IntegrationFrame,
+) -> Result<CentralBody, DeckError> {
+    let at = ["mission", "central_body"];
+    let id = Body::from_name(name.unwrap_or("earth")).map_err(|e| cx.invalid(&at, e.to_string()))?;
+    let mut body = if id == Body::Earth {
+        CentralBody::earth_wgs84()
+    } else {
+        let mut frames = InertialFrames::new(B1950Realisation::Fk4);
+        if frame == IntegrationFrame::Greenwich {
+            frames = frames.with_greenwich_at(epoch, 0.0).map_err(|e| cx.invalid(&["mission", "frame"], e.to_string()))?;
+        }
+        let to_j2000 = frames
+            .rotation(frame, IntegrationFrame::J2000)
+            .map_err(|e| cx.invalid(&["mission", "frame"], e.to_string()))?;
+        CentralBody::solar_system(id, crate::time::tdb_s_past_j2000(epoch), to_j2000.matrix())
+            .map_err(|e| cx.invalid(&at, e.to_string()))?
+    };
     let Some(b) = b else { return Ok(body) };
+    if id == Body::Moon {
+        for (key, given) in
+            [("rotation_rate_rad_s", b.rotation_rate_rad_s.is_some()), ("greenwich_angle_deg", b.greenwich_angle_deg.is_some())]
+        {
+            if given {
+                return Err(cx.invalid(
+                    &["central_body", key],
+                    format!("`{key}` does not apply to the moon: it rotates by the IAU 2009 model with librations"),
+                ));
+            }
+        }
+    }
     let p = |k: &'static str| ["central_body", k];
     if let Some((mu, si)) = cx.one_of(&["central_body"], b.mu_m3_s2, "mu_m3_s2", b.mu_km3_s2, "mu_km3_s2")? {
         let key = if si { "mu_m3_s2" } else { "mu_km3_s2" };
@@ -465,7 +489,8 @@ fn resolve_initial(
 }
 
 /// Built-in defaults a vehicle's first phase starts from.
-fn default_phase(vehicle: usize, engines: usize) -> Phase {
+fn default_phase(vehicle: usize, engines: usize, body: &CentralBody) -> Phase {
+    let earth = body.id == Body::Earth;
     Phase {
         id: 0,
         vehicle,
@@ -484,11 +509,16 @@ fn default_phase(vehicle: usize, engines: usize) -> Phase {
         set_propellant_kg: None,
         next: None,
         forces: ForceConfig {
-            gravity: GravityConfig::Zonal { j: ZonalSet::Egm96.constants().2, r_ref_m: ZonalSet::Egm96.constants().1 },
-            drag: true,
+            // About any other body: a point mass, no drag, no atmosphere unless the deck sets them.
+            gravity: if earth {
+                GravityConfig::Zonal { j: ZonalSet::Egm96.constants().2, r_ref_m: ZonalSet::Egm96.constants().1 }
+            } else {
+                GravityConfig::Point
+            },
+            drag: earth,
             corotating_atmosphere: true,
             atmosphere: AtmosphereConfig {
-                model: "exponential".into(),
+                model: if earth { "exponential" } else { "none" }.into(),
                 rho0_kg_m3: 1.225,
                 scale_height_m: 8_500.0,
                 ref_alt_m: 0.0,
@@ -543,7 +573,7 @@ fn resolve_phases(
             })?,
         };
         last_vehicle = Some(vehicle);
-        let mut ph = last_of_vehicle[vehicle].clone().unwrap_or_else(|| default_phase(vehicle, engine_counts[vehicle]));
+        let mut ph = last_of_vehicle[vehicle].clone().unwrap_or_else(|| default_phase(vehicle, engine_counts[vehicle], body));
         ph.id = id;
         ph.mass_change = None;
         ph.set_propellant_kg = None;
@@ -722,13 +752,14 @@ fn supersede(cx: &Ctx, key: &str, p: &PhaseInput, ph: &mut Phase, body: &Central
         ph.steering_text = text;
     }
     if let Some(bodies) = &p.third_bodies {
+        let central = body;
         let mut out = Vec::with_capacity(bodies.len());
         for (i, b) in bodies.iter().enumerate() {
             let at = ["phase", key, "third_bodies", &i.to_string()].map(str::to_owned);
             let at: Vec<&str> = at.iter().map(String::as_str).collect();
             let body = Body::from_name(b).map_err(|e| cx.invalid(&at, e.to_string()))?;
-            if body == Body::Earth {
-                return Err(cx.invalid(&at, "the central body cannot also be a third body"));
+            if body == central.id {
+                return Err(cx.invalid(&at, format!("the central body ({body}) cannot also be a third body")));
             }
             if !out.contains(&body) {
                 out.push(body);
@@ -779,12 +810,29 @@ fn resolve_gravity(cx: &Ctx, key: &str, g: &GravityInput, body: &CentralBody) ->
         "zonal" => {
             forbid("field", g.field.is_some(), "zonal")?;
             forbid("degree", g.degree.is_some(), "zonal")?;
+            let any_j = g.j2.is_some() || g.j3.is_some() || g.j4.is_some();
+            let earth = body.id == Body::Earth;
+            if !earth && g.set.is_some() {
+                return Err(cx.invalid(
+                    &path("set"),
+                    format!("the zonal sets (wgs84, egm96, jgm3) are earth fields; the central body is {}", body.id),
+                ));
+            }
+            // The Moon's default is the DE421 J2 (J2M) at its reference radius; other bodies need j2.
+            let moon = MoonTriaxial::de421();
+            if !earth && !any_j && body.id != Body::Moon {
+                return Err(cx.invalid(
+                    &["phase", key, "gravity"],
+                    format!("zonal gravity about {} needs `j2` (and `r_ref_m`, default its equatorial radius)", body.id),
+                ));
+            }
             let set = match g.set.as_deref() {
-                None if g.j2.is_some() || g.j3.is_some() || g.j4.is_some() => None,
+                None if any_j || !earth => None,
                 None => Some(ZonalSet::Egm96),
                 Some(name) => Some(ZonalSet::from_name(name).map_err(|e| cx.invalid(&path("set"), e.to_string()))?),
             };
-            let mut j = set.map_or([0.0; 3], |s| s.constants().2);
+            let moon_default = body.id == Body::Moon && !any_j;
+            let mut j = set.map_or(if moon_default { [-moon.c20(), 0.0, 0.0] } else { [0.0; 3] }, |s| s.constants().2);
             for (i, (name, v)) in [("j2", g.j2), ("j3", g.j3), ("j4", g.j4)].into_iter().enumerate() {
                 if let Some(v) = v {
                     j[i] = cx.check(
@@ -797,10 +845,33 @@ fn resolve_gravity(cx: &Ctx, key: &str, g: &GravityInput, body: &CentralBody) ->
             }
             let r_ref_m = match (g.r_ref_m, set) {
                 (Some(r), _) => cx.check(&path("r_ref_m"), r, |x| x > 0.0, "must be positive")?,
+                (None, None) if moon_default => moon.reference_radius_m(),
                 (None, None) => body.ellipsoid.a_m,
                 (None, Some(s)) => s.constants().1,
             };
             Ok(GravityConfig::Zonal { j, r_ref_m })
+        }
+        "moon_triaxial" => {
+            for (n, given) in [
+                ("set", g.set.is_some()),
+                ("j2", g.j2.is_some()),
+                ("j3", g.j3.is_some()),
+                ("j4", g.j4.is_some()),
+                ("r_ref_m", g.r_ref_m.is_some()),
+                ("field", g.field.is_some()),
+                ("degree", g.degree.is_some()),
+                ("order", g.order.is_some()),
+            ] {
+                forbid(n, given, "moon_triaxial")?;
+            }
+            if body.id != Body::Moon {
+                return Err(cx.invalid(
+                    &path("model"),
+                    format!("gravity model `moon_triaxial` needs mission.central_body = \"moon\" (it is {})", body.id),
+                ));
+            }
+            let m = MoonTriaxial::de421();
+            Ok(GravityConfig::Triaxial { c20: m.c20(), c22: m.c22(), r_ref_m: m.reference_radius_m() })
         }
         "harmonics" => {
             for (n, given) in [
@@ -818,6 +889,13 @@ fn resolve_gravity(cx: &Ctx, key: &str, g: &GravityInput, body: &CentralBody) ->
                     "harmonics gravity needs `field` (egm96, jgm3, eigen6s or a .gfc path)",
                 )
             })?;
+            let is_file = field.contains(['/', '\\']) || field.to_ascii_lowercase().ends_with(".gfc");
+            if body.id != Body::Earth && !is_file {
+                return Err(cx.invalid(
+                    &path("field"),
+                    format!("the embedded fields are earth fields; about {} give a .gfc file path", body.id),
+                ));
+            }
             let degree = g.degree.unwrap_or(12);
             let order = g.order.unwrap_or(degree);
             if order > degree {
@@ -826,11 +904,11 @@ fn resolve_gravity(cx: &Ctx, key: &str, g: &GravityInput, body: &CentralBody) ->
             Ok(GravityConfig::Harmonics { field, degree, order })
         }
         other => {
-            let s = suggest(other, ["none", "point", "zonal", "harmonics"]);
+            let s = suggest(other, ["none", "point", "zonal", "harmonics", "moon_triaxial"]);
             let hint = s.first().map(|s| format!("; did you mean `{s}`?")).unwrap_or_default();
             Err(cx.invalid(
                 &path("model"),
-                format!("unknown gravity model `{other}` (none, point, zonal, harmonics){hint}"),
+                format!("unknown gravity model `{other}` (none, point, zonal, harmonics, moon_triaxial){hint}"),
             ))
         }
     }
@@ -838,7 +916,7 @@ fn resolve_gravity(cx: &Ctx, key: &str, g: &GravityInput, body: &CentralBody) ->
 
 fn resolve_atmosphere(cx: &Ctx, key: &str, a: &AtmosphereInput) -> Result<AtmosphereConfig, DeckError> {
     let path = |k: &'static str| ["phase", key, "atmosphere", k];
-    const MODELS: [&str; 4] = ["exponential", "us1962", "us1976", "ardc1959"];
+    const MODELS: [&str; 5] = ["exponential", "us1962", "us1976", "ardc1959", "none"];
     if !MODELS.contains(&a.model.as_str()) {
         let s = suggest(&a.model, MODELS);
         let hint = s.first().map(|s| format!("; did you mean `{s}`?")).unwrap_or_default();

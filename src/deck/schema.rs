@@ -280,7 +280,7 @@ pub struct RepeatInput {
     pub through: Option<u32>,
 }
 
-/// `gravity = { model = "point" | "zonal" | "harmonics", … }`.
+/// `gravity = { model = "point" | "zonal" | "harmonics" | "moon_triaxial", … }`.
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct GravityInput {

@@ -1,10 +1,12 @@
 //! The force models of a phase, built once at phase start from its `ForceConfig`, and the
 //! run-wide context they share (ephemeris, frame rotation, epoch).
 
-use crate::body::CentralBody;
+use crate::body::{CentralBody, SpinAxes};
 use crate::env::atmosphere::{self, Atmosphere, AtmosphereError, Profiles, TabulatedAtmosphere, Wind, WindProfile};
 use crate::env::ephemeris::{AnalyticSunMoon, Body, Ephemeris, EphemerisError, SpkEphemeris};
-use crate::env::gravity::{third_body_acceleration, GravityError, GravityField, GravitySpec, PointMass, Zonal};
+use crate::env::gravity::{
+    third_body_acceleration, GravityError, GravityField, GravitySpec, MoonTriaxial, PointMass, Zonal,
+};
 use crate::env::radiation::{Occulter, RadiationError, ShadowModel, SolarRadiation, SrpGeometry};
 use crate::frame::{B1950Realisation, FrameError, InertialFrame, InertialFrames};
 use crate::mission::Mission;
@@ -44,7 +46,7 @@ pub enum DynamicsError {
 }
 
 /// What all phases of a run share: the ephemeris, the rotation from J2000 to the integration
-/// frame, and the epoch in TDB.
+/// frame, the epoch in TDB and the body the frame is centred on.
 pub struct RunContext {
     /// Source of third-body positions (J2000/ICRF axes).
     pub ephemeris: Box<dyn Ephemeris>,
@@ -52,6 +54,8 @@ pub struct RunContext {
     pub j2000_to_frame: Matrix3<f64>,
     /// TDB seconds past J2000 at T = 0 (TDB − TT periodic terms below 2 ms are neglected in t).
     pub tdb0_s: f64,
+    /// The central body: third-body and Sun positions are taken relative to it.
+    pub central: Body,
 }
 
 impl RunContext {
@@ -66,7 +70,24 @@ impl RunContext {
             frames = frames.with_greenwich_at(&mission.epoch, 0.0)?;
         }
         let j2000_to_frame = *frames.rotation(InertialFrame::J2000, mission.frame)?.matrix();
-        Ok(RunContext { ephemeris, j2000_to_frame, tdb0_s: crate::time::tdb_s_past_j2000(&mission.epoch) })
+        let tdb0_s = crate::time::tdb_s_past_j2000(&mission.epoch);
+        let central = mission.body.id;
+        // Every body a phase needs must be reachable from the central body: fail here, at setup,
+        // with the ephemeris's reason (e.g. mars needs an SPK kernel), not at the first step.
+        for phase in &mission.phases {
+            let srp = phase.forces.srp.as_ref().map(|_| [Body::Sun, shadowing_body(central)]);
+            for &b in phase.forces.third_bodies.iter().chain(srp.iter().flatten()) {
+                ephemeris.position_m(b, central, tdb0_s)?;
+            }
+        }
+        Ok(RunContext { ephemeris, j2000_to_frame, tdb0_s, central })
+    }
+
+    /// Position of `body` relative to the central body at `t_s` after T = 0, integration
+    /// frame, m.
+    #[inline]
+    pub fn centered_m(&self, body: Body, t_s: f64) -> Result<Vector3<f64>, EphemerisError> {
+        Ok(self.j2000_to_frame * self.ephemeris.position_m(body, self.central, self.tdb0_s + t_s)?)
     }
 
     /// Position of `body` relative to the Earth at `t_s` after T = 0, integration frame, m.
@@ -97,8 +118,13 @@ impl CentralGravity {
             CentralGravity::Point(g) => g.acceleration(r_m),
             CentralGravity::Zonal(g) => g.acceleration(r_m),
             CentralGravity::Field(g) => {
-                let r_bf = body.rotation.to_body_fixed(t_s, r_m);
-                body.rotation.to_inertial(t_s, &g.acceleration(&r_bf))
+                if let SpinAxes::FrameZ = body.rotation.axes {
+                    let r_bf = body.rotation.to_body_fixed(t_s, r_m);
+                    return body.rotation.to_inertial(t_s, &g.acceleration(&r_bf));
+                }
+                // One orientation evaluation (the Moon's libration series) for both directions.
+                let m = body.rotation.inertial_to_body(t_s);
+                m.transpose() * g.acceleration(&(m * r_m))
             }
         }
     }
@@ -158,7 +184,7 @@ impl Forces {
     ) -> Result<Vector3<f64>, EphemerisError> {
         let mut a = Vector3::zeros();
         for tb in &self.third_bodies {
-            let rb = ctx.geocentric_m(tb.body, t_s)?;
+            let rb = ctx.centered_m(tb.body, t_s)?;
             a += third_body_acceleration(tb.mu_m3_s2, r_m, &rb);
         }
         Ok(a)
@@ -175,23 +201,35 @@ impl Forces {
         mass_kg: f64,
     ) -> Result<Vector3<f64>, DynamicsError> {
         let Some(srp) = &self.srp else { return Ok(Vector3::zeros()) };
-        let r_sun = ctx.geocentric_m(Body::Sun, t_s)?;
-        let moon = ctx.geocentric_m(Body::Moon, t_s)?;
+        let r_sun = ctx.centered_m(Body::Sun, t_s)?;
+        let other = shadowing_body(ctx.central);
         let occulters = [
             Occulter { center_m: Vector3::zeros(), radius_m: body.ellipsoid.a_m },
-            Occulter { center_m: moon, radius_m: Body::Moon.mean_radius_m() },
+            Occulter { center_m: ctx.centered_m(other, t_s)?, radius_m: other.mean_radius_m() },
         ];
-        // The Earth's heliocentric velocity, for the Poynting–Robertson term only.
+        // The central body's heliocentric velocity, for the Poynting–Robertson term only.
         let v_rel_sun = if srp.poynting_robertson {
             let dt = 60.0;
-            let v_earth =
-                -(ctx.geocentric_m(Body::Sun, t_s + dt)? - ctx.geocentric_m(Body::Sun, t_s - dt)?) / (2.0 * dt);
-            v_m_s + v_earth
+            let v_central =
+                -(ctx.centered_m(Body::Sun, t_s + dt)? - ctx.centered_m(Body::Sun, t_s - dt)?) / (2.0 * dt);
+            v_m_s + v_central
         } else {
             *v_m_s
         };
-        let g = SrpGeometry { r_sat_m: *r_m, r_sun_m: r_sun, v_sat_rel_sun_m_s: v_rel_sun, occulters: &occulters };
+        // About the Sun itself there is no shadow to cast.
+        let occulters = if ctx.central == Body::Sun { &occulters[..0] } else { &occulters[..] };
+        let g = SrpGeometry { r_sat_m: *r_m, r_sun_m: r_sun, v_sat_rel_sun_m_s: v_rel_sun, occulters };
         Ok(srp.acceleration(&g, mass_kg)?.accel_m_s2)
+    }
+}
+
+/// The second body whose shadow solar radiation pressure accounts for, besides the central
+/// body: the Moon, or the Earth when the Moon is central.
+fn shadowing_body(central: Body) -> Body {
+    if central == Body::Moon {
+        Body::Earth
+    } else {
+        Body::Moon
     }
 }
 
@@ -210,14 +248,24 @@ pub fn build_forces(cfg: &ForceConfig, body: &CentralBody) -> Result<Forces, Dyn
     let gravity = match &cfg.gravity {
         GravityConfig::None => CentralGravity::None,
         GravityConfig::Point => CentralGravity::Point(PointMass::new(body.mu_m3_s2)?),
-        GravityConfig::Zonal { j, r_ref_m } => CentralGravity::Zonal(Zonal::new(body.mu_m3_s2, *r_ref_m, *j)?),
+        GravityConfig::Zonal { j, r_ref_m } => {
+            let zonal = Zonal::new(body.mu_m3_s2, *r_ref_m, *j)?;
+            // Axisymmetric about the spin axis: in inertial axes only when that is the frame's z.
+            match body.rotation.axes {
+                SpinAxes::FrameZ => CentralGravity::Zonal(zonal),
+                _ => CentralGravity::Field(Box::new(zonal)),
+            }
+        }
+        GravityConfig::Triaxial { c20, c22, r_ref_m } => {
+            CentralGravity::Field(Box::new(MoonTriaxial::new(body.mu_m3_s2, *r_ref_m, *c20, *c22)?))
+        }
         GravityConfig::Harmonics { field, degree, order } => {
             let spec = GravitySpec::Harmonics { model: field.clone(), degree: *degree, order: Some(*order) };
             CentralGravity::Field(spec.build()?)
         }
     };
     let a = &cfg.atmosphere;
-    let base: Box<dyn Atmosphere> = if a.model == "exponential" {
+    let base: Box<dyn Atmosphere> = if a.model == "exponential" || a.model == "none" {
         Box::new(atmosphere::Exponential::new(a.rho0_kg_m3, a.scale_height_m, a.ref_alt_m, 288.15)?)
     } else {
         atmosphere::model_by_name(&a.model)?
@@ -261,7 +309,7 @@ pub fn build_forces(cfg: &ForceConfig, body: &CentralBody) -> Result<Forces, Dyn
     };
     Ok(Forces {
         gravity,
-        atmosphere: Some(atmosphere),
+        atmosphere: (a.model != "none" || any_table).then_some(atmosphere),
         drag: cfg.drag,
         corotating: cfg.corotating_atmosphere,
         wind,

@@ -31,6 +31,16 @@ pub enum GravityConfig {
         /// Maximum order used (≤ degree).
         order: usize,
     },
+    /// Degree-2 triaxial field (point mass + unnormalised C20, C22) in the body-fixed
+    /// principal-axis frame, μ the central body's: the DE421 Moon.
+    Triaxial {
+        /// Unnormalised C20 (= −J2).
+        c20: f64,
+        /// Unnormalised C22.
+        c22: f64,
+        /// Reference radius of the coefficients, m.
+        r_ref_m: f64,
+    },
 }
 
 /// An altitude profile given as a 1-D table whose argument is geometric altitude (m).

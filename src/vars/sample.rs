@@ -162,7 +162,7 @@ impl Derived {
             v_m_s,
             v_rel_m_s,
             geo,
-            lat_gc_rad: (r.z / r_m).clamp(-1.0, 1.0).asin(),
+            lat_gc_rad: (r_bf.z / r_m).clamp(-1.0, 1.0).asin(),
             v_ned_m_s: v_ned,
             fpa_rad,
             fpa_rel_rad,
