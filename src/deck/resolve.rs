@@ -208,7 +208,8 @@ fn resolve_body(
     } else {
         let mut frames = InertialFrames::new(B1950Realisation::Fk4);
         if frame == IntegrationFrame::Greenwich {
-            frames = frames.with_greenwich_at(epoch, 0.0).map_err(|e| cx.invalid(&["mission", "frame"], e.to_string()))?;
+            frames =
+                frames.with_greenwich_at(epoch, 0.0).map_err(|e| cx.invalid(&["mission", "frame"], e.to_string()))?;
         }
         let to_j2000 = frames
             .rotation(frame, IntegrationFrame::J2000)
@@ -218,9 +219,10 @@ fn resolve_body(
     };
     let Some(b) = b else { return Ok(body) };
     if id == Body::Moon {
-        for (key, given) in
-            [("rotation_rate_rad_s", b.rotation_rate_rad_s.is_some()), ("greenwich_angle_deg", b.greenwich_angle_deg.is_some())]
-        {
+        for (key, given) in [
+            ("rotation_rate_rad_s", b.rotation_rate_rad_s.is_some()),
+            ("greenwich_angle_deg", b.greenwich_angle_deg.is_some()),
+        ] {
             if given {
                 return Err(cx.invalid(
                     &["central_body", key],
@@ -573,7 +575,8 @@ fn resolve_phases(
             })?,
         };
         last_vehicle = Some(vehicle);
-        let mut ph = last_of_vehicle[vehicle].clone().unwrap_or_else(|| default_phase(vehicle, engine_counts[vehicle], body));
+        let mut ph =
+            last_of_vehicle[vehicle].clone().unwrap_or_else(|| default_phase(vehicle, engine_counts[vehicle], body));
         ph.id = id;
         ph.mass_change = None;
         ph.set_propellant_kg = None;
@@ -823,7 +826,10 @@ fn resolve_gravity(cx: &Ctx, key: &str, g: &GravityInput, body: &CentralBody) ->
             if !earth && !any_j && body.id != Body::Moon {
                 return Err(cx.invalid(
                     &["phase", key, "gravity"],
-                    format!("zonal gravity about {} needs `j2` (and `r_ref_m`, default its equatorial radius)", body.id),
+                    format!(
+                        "zonal gravity about {} needs `j2` (and `r_ref_m`, default its equatorial radius)",
+                        body.id
+                    ),
                 ));
             }
             let set = match g.set.as_deref() {

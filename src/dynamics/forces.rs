@@ -210,8 +210,7 @@ impl Forces {
         // The central body's heliocentric velocity, for the Poynting–Robertson term only.
         let v_rel_sun = if srp.poynting_robertson {
             let dt = 60.0;
-            let v_central =
-                -(ctx.centered_m(Body::Sun, t_s + dt)? - ctx.centered_m(Body::Sun, t_s - dt)?) / (2.0 * dt);
+            let v_central = -(ctx.centered_m(Body::Sun, t_s + dt)? - ctx.centered_m(Body::Sun, t_s - dt)?) / (2.0 * dt);
             v_m_s + v_central
         } else {
             *v_m_s
