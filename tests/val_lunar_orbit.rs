@@ -274,6 +274,57 @@ fn regress_lunar_orbit_deck_stays_low() {
     let (lo, hi) = alts.iter().fold((f64::MAX, f64::MIN), |(l, h), &a| (l.min(a), h.max(a)));
     println!("lunar_orbit altitude range over 3 days: {lo:.3}–{hi:.3} km");
     assert!(lo > 97.0 && hi < 103.0, "altitude range {lo}–{hi} km");
+    match std::env::var("MATS_DE421") {
+        Ok(path) if Path::new(&path).exists() => {
+            let m = mats::deck::load_file(&deck, &[format!("ephemeris.spk={path:?}")]).expect("the deck loads");
+            let de421 = mats::mission::run(&m, &mut Track::default()).expect("runs with DE421");
+            let (a, b) = (Vector3::from(summary.finals[0].1.r_m), Vector3::from(de421.finals[0].1.r_m));
+            println!("final position, analytic Earth/Sun − DE421: {:.3} m", (a - b).norm());
+            // The Earth's tide on a 100 km orbit is ~3e-5 m/s²; the analytic Moon is ≲ 500 km
+            // off, so its tide differs by ≲ 0.4 %: metres after 3 days, not kilometres.
+            assert!((a - b).norm() < 1_000.0, "analytic vs DE421 final positions {} m apart", (a - b).norm());
+        }
+        _ => println!("skipping the DE421 run: set MATS_DE421 to de421.bsp (PyPI skyfield-data)"),
+    }
+}
+
+/// A uniformly rotating triaxial body (Mars's IAU rotation with a strongly triaxial degree-2
+/// field, C22 = 1e-3), no other force: the Jacobi integral
+/// J = ½|v|² − U(r_bf) − ω·(r × v) of the rotating field is conserved. Integrated here with a
+/// classical RK4 at 5 s over one day; J must hold to ≤ 1e-10 relative (measured 1e-12). This
+/// checks that the field turns with the body about its tilted pole: with the field frozen in
+/// inertial axes (evaluated at t = 0 throughout) J changes by 9e-3.
+#[test]
+fn val_jacobi_integral_of_a_rotating_triaxial_body() {
+    use mats::env::gravity::GravityField;
+    let body = CentralBody::solar_system(Body::Mars, 7.5e8, &Matrix3::identity()).expect("a body");
+    let field = MoonTriaxial::new(body.mu_m3_s2, 3_396e3, -2e-3, 1e-3).expect("valid");
+    let gravity = CentralGravity::Field(Box::new(field));
+    let omega = body.rotation.omega_rad_s();
+    let jacobi = |t: f64, r: &Vector3<f64>, v: &Vector3<f64>| {
+        0.5 * v.norm_squared() - field.potential(&body.rotation.to_body_fixed(t, r)) - omega.dot(&r.cross(v))
+    };
+    let f = |t: f64, y: &[Vector3<f64>; 2]| [y[1], gravity.acceleration(t, &y[0], &body)];
+    let pole = body.pole_frame(0.0);
+    let r0 = pole.cross(&Vector3::x()).normalize() * 4_500e3;
+    let v0 = (pole * 0.6 + r0.cross(&pole).normalize() * 0.8) * (body.mu_m3_s2 / r0.norm()).sqrt();
+    let (mut t, mut y, dt) = (0.0, [r0, v0], 5.0);
+    let j0 = jacobi(t, &y[0], &y[1]);
+    let mut worst: f64 = 0.0;
+    while t < 86_400.0 {
+        let add = |y: &[Vector3<f64>; 2], k: &[Vector3<f64>; 2], h: f64| [y[0] + k[0] * h, y[1] + k[1] * h];
+        let k1 = f(t, &y);
+        let k2 = f(t + dt / 2.0, &add(&y, &k1, dt / 2.0));
+        let k3 = f(t + dt / 2.0, &add(&y, &k2, dt / 2.0));
+        let k4 = f(t + dt, &add(&y, &k3, dt));
+        for i in 0..2 {
+            y[i] += (k1[i] + k2[i] * 2.0 + k3[i] * 2.0 + k4[i]) * (dt / 6.0);
+        }
+        t += dt;
+        worst = worst.max(((jacobi(t, &y[0], &y[1]) - j0) / j0).abs());
+    }
+    println!("Jacobi integral over one day: worst relative change {worst:.2e}");
+    assert!(worst < 1e-10, "Jacobi integral changed by {worst:.2e} relative");
 }
 
 /// Central-body mistakes are deck errors that say what is wrong.
