@@ -103,6 +103,7 @@ fn outcome(a: &LinkAnswer) -> &'static str {
         LinkAnswer::Command(_) => "command",
         LinkAnswer::Timeout => "timeout",
         LinkAnswer::Disconnected => "disconnected",
+        LinkAnswer::Keep => "keep",
     }
 }
 

@@ -4,13 +4,16 @@
 //! kind, vehicle state) to a [`GuidanceLink`] and waits for its [`LinkAnswer`]. The command in
 //! an answer is validated here ([`Command::validate`]) and then held until the next interrupt.
 //! Links: [`NoGuidance`] (no external node), [`ScriptedGuidance`] (commands from a deck table
-//! or a recording, for offline tests and `mats rerun`), and the ROS 2 link in `ros/`. This module
+//! or a recording, for offline tests and `mats rerun`), the ROS 2 link in `ros/`, and
+//! [`RealtimeLink`] (real-time mode: latch, never block; with [`Pacer`], see [`realtime`]). This module
 //! never mentions ROS, tokio or MCAP.
 
 mod command;
+pub mod realtime;
 mod scripted;
 
 pub use command::{AttitudeCommand, Command, CommandError, PhaseRequest};
+pub use realtime::{Pacer, PacingStats, PolledLink, RealtimeLink, SystemClock};
 pub use scripted::ScriptedGuidance;
 
 use crate::vars::Derived;
@@ -72,6 +75,9 @@ pub enum LinkAnswer {
     Timeout,
     /// The peer is gone (process died, link closed).
     Disconnected,
+    /// No new command since the last interrupt (real-time mode): the command in effect stays.
+    /// Not a fault: no event, no policy.
+    Keep,
 }
 
 /// Why a link failed outright (not a timeout: those are answers).
@@ -91,6 +97,12 @@ pub trait GuidanceLink {
     /// Stale or malformed messages discarded so far.
     fn discarded(&self) -> u64 {
         0
+    }
+    /// Whether an answer may carry the sequence number of an earlier query (real-time mode:
+    /// the command latched at this interrupt answers a query sent before). Default false:
+    /// every answer must carry the query's own sequence number.
+    fn latching(&self) -> bool {
+        false
     }
 }
 

@@ -746,7 +746,10 @@ fn interrupt(
         body_rates_rad_s: nalgebra::Vector3::zeros(),
         sensed_accel_body_m_s2: d.s.sensed_accel_body_m_s2,
     };
-    let answer = env.link.borrow_mut().exchange(&query, g.timeout_s)?;
+    let (answer, latching) = {
+        let mut link = env.link.borrow_mut();
+        (link.exchange(&query, g.timeout_s)?, link.latching())
+    };
     let event =
         |sink: &mut dyn Sink, summary: &mut RunSummary, kind: PhaseEventKind, detail: String| -> Result<(), RunError> {
             let ev = PhaseEventRecord {
@@ -764,7 +767,12 @@ fn interrupt(
     let engines = vehicle.engines.len();
     let mission = env.mission;
     let outcome: Result<Command, (PhaseEventKind, String)> = match answer {
-        LinkAnswer::Command(c) if c.sequence != sequence => Err((
+        // Real-time mode: nothing new arrived; the command in effect stays.
+        LinkAnswer::Keep => {
+            sink.guidance(&query, None)?;
+            return Ok(None);
+        }
+        LinkAnswer::Command(c) if c.sequence != sequence && !(latching && c.sequence < sequence) => Err((
             PhaseEventKind::CommandRejected,
             format!("answer carries sequence {} for query {sequence}", c.sequence),
         )),
@@ -780,7 +788,12 @@ fn interrupt(
     };
     let command = match outcome {
         Ok(c) => {
-            event(sink, summary, PhaseEventKind::Interrupt, format!("query {sequence} answered"))?;
+            let detail = if c.sequence == sequence {
+                format!("query {sequence} answered")
+            } else {
+                format!("query {sequence}: latched command {} applied", c.sequence)
+            };
+            event(sink, summary, PhaseEventKind::Interrupt, detail)?;
             c
         }
         Err((kind, reason)) => {
