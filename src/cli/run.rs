@@ -8,7 +8,7 @@
 use anyhow::{anyhow, Context, Result};
 use mats::mission::run::PrintPoint;
 use mats::mission::{Mission, PhaseEventRecord, RunError, Sink};
-use mats::output::{write_summary, CsvSink, FanOut, TextPrint};
+use mats::output::{write_summary_with, CsvSink, FanOut, TextPrint};
 use mats::record::{Recorder, RecorderSink, RecordingInfo, RecordingStats, SinkOptions};
 use std::collections::BTreeMap;
 use std::fs::File;
@@ -51,6 +51,16 @@ pub struct RunArgs {
     /// Talk DDS on the loopback interface only.
     #[arg(long, requires = "ros")]
     pub ros_loopback: bool,
+    /// Real-time mode: pace simulation time to FACTOR x the wall clock (1 when given without
+    /// a value; 0 is lockstep). Guidance queries do not block: the newest valid command
+    /// received is applied at the next interrupt. Put the deck before this flag.
+    #[arg(long, value_name = "FACTOR", num_args = 0..=1, default_missing_value = "1", requires = "ros")]
+    pub realtime: Option<f64>,
+    /// Wall-clock seconds to wait for a guidance answer (real-time: without any answer) before
+    /// the phase's timeout policy applies, for every guided phase (overrides the deck's
+    /// `timeout_s`); 0 waits without limit.
+    #[arg(long, value_name = "SECONDS", requires = "ros")]
+    pub ros_timeout_s: Option<f64>,
 }
 
 /// Run `mats run`.
@@ -147,7 +157,20 @@ fn file_name(p: &Path) -> String {
 fn run(args: &RunArgs, stop: &Arc<AtomicBool>) -> Result<()> {
     let deck = args.deck.as_path();
     let deck_text = std::fs::read_to_string(deck).with_context(|| format!("cannot read deck {}", deck.display()))?;
-    let mission = mats::deck::load_str_in(&deck_text, &file_name(deck), &args.overrides, deck.parent())?;
+    let mut mission = mats::deck::load_str_in(&deck_text, &file_name(deck), &args.overrides, deck.parent())?;
+    if let Some(t) = args.ros_timeout_s {
+        if !(t.is_finite() && t >= 0.0) {
+            return Err(anyhow!("--ros-timeout-s {t} must be finite and >= 0"));
+        }
+        for g in mission.phases.iter_mut().filter_map(|p| p.guidance.as_mut()) {
+            g.timeout_s = t;
+        }
+    }
+    let realtime = match args.realtime {
+        Some(f) if !(f.is_finite() && f >= 0.0) => return Err(anyhow!("--realtime {f} must be finite and >= 0")),
+        Some(f) if f > 0.0 => Some(f),
+        _ => None,
+    };
     let stem = deck.file_stem().map_or_else(|| "mission".into(), |s| s.to_string_lossy().into_owned());
     let dir = args.out.clone().unwrap_or_else(|| Path::new("out").join(&stem));
     std::fs::create_dir_all(&dir).with_context(|| format!("creating output directory {}", dir.display()))?;
@@ -174,6 +197,12 @@ fn run(args: &RunArgs, stop: &Arc<AtomicBool>) -> Result<()> {
     let mut progress =
         Progress { started: Instant::now(), bar: None, enabled: !args.quiet && std::io::stderr().is_terminal() };
     let mut stop_request = StopRequest(Arc::clone(stop));
+    let mut pacer = match realtime {
+        Some(f) => Some(mats::cosim::Pacer::new(f, mats::cosim::SystemClock::default())?),
+        None => None,
+    };
+    let mut extra = serde_json::Map::new();
+    let mut report: Vec<String> = Vec::new();
     let result = {
         let mut fan = FanOut::new();
         fan.push(&mut csv);
@@ -194,11 +223,54 @@ fn run(args: &RunArgs, stop: &Arc<AtomicBool>) -> Result<()> {
             let mut node = mats::ros::RosNode::start(cfg).context("starting the ROS 2 node")?;
             let mut links = mats::ros::VehicleLinks::new(&mut node, &mission).context("creating guidance links")?;
             let mut ros = mats::ros::RosSink::new(&mut node, &mission).context("creating publishers")?;
+            if let Some(p) = pacer.as_mut() {
+                // Before the publisher: a state goes out when it is due on the wall clock.
+                fan.push(p);
+            }
             let result = {
                 fan.push(&mut ros);
-                mats::mission::run_with_guidance(&mission, &mut fan, &mut links)
+                match realtime {
+                    None => {
+                        let r = mats::mission::run_with_guidance(&mission, &mut fan, &mut links);
+                        (r, None)
+                    }
+                    Some(_) => {
+                        handshake_guided(&mut links, &mission)?;
+                        let mut rt = mats::cosim::RealtimeLink::new(
+                            &mut links,
+                            mats::cosim::SystemClock::default(),
+                            mats::cosim::realtime::mission_validator(&mission),
+                        );
+                        let r = mats::mission::run_with_guidance(&mission, &mut fan, &mut rt);
+                        (r, Some(rt.stats()))
+                    }
+                }
             };
+            let (result, latch) = result;
+            if let Err(e) = &result {
+                ros.publish_error(&e.to_string());
+            }
             ros.finish().context("publishing on ROS 2")?;
+            let link_stats = match latch {
+                Some(latch) => {
+                    extra.insert("latch".into(), serde_json::to_value(latch)?);
+                    report.push(format!(
+                        "guidance (real-time): {} interrupts, {} commands latched, {} kept, {} superseded, {} rejected, {} stale, {} timeouts, {} disconnects",
+                        latch.interrupts, latch.latched, latch.kept, latch.superseded, latch.rejected, latch.stale, latch.timeouts, latch.disconnects
+                    ));
+                    links.stats()
+                }
+                None => links.stats(),
+            };
+            let mut per_vehicle = serde_json::Map::new();
+            for (name, s) in link_stats.iter().filter(|(_, s)| s.exchanges > 0) {
+                per_vehicle.insert(name.clone(), serde_json::to_value(s)?);
+                report.push(format!(
+                    "guidance link `{name}`: {} queries, {} answered, {} timeouts, {} disconnects, {} stale, {} malformed",
+                    s.exchanges, s.answered, s.timeouts, s.disconnects, s.stale, s.malformed
+                ));
+            }
+            extra.insert("guidance".into(), serde_json::Value::Object(per_vehicle));
             result
         } else {
             mats::mission::run(&mission, &mut fan)
@@ -206,6 +278,25 @@ fn run(args: &RunArgs, stop: &Arc<AtomicBool>) -> Result<()> {
     };
     if let Some(bar) = progress.bar.take() {
         bar.finish_and_clear();
+    }
+    if let Some(p) = &pacer {
+        let s = p.stats();
+        let mut v = serde_json::to_value(s)?;
+        v["mean_lateness_s"] = s.mean_lateness_s().into();
+        extra.insert("realtime".into(), v);
+        report.push(format!(
+            "realtime x{}: {} points paced, {:.3} s sim in {:.3} s wall; overruns: {} (max {:.3} ms, mean {:.3} ms late)",
+            s.factor,
+            s.paced_points,
+            s.sim_span_s,
+            s.wall_span_s,
+            s.overruns,
+            s.max_lateness_s * 1e3,
+            s.mean_lateness_s() * 1e3
+        ));
+    }
+    for line in &report {
+        eprintln!("{line}");
     }
     // Flush and finalize everything, whether the run succeeded or not, before reporting.
     let stopped = stop.load(Ordering::Relaxed);
@@ -255,7 +346,7 @@ fn run(args: &RunArgs, stop: &Arc<AtomicBool>) -> Result<()> {
             summary
         }
     };
-    write_summary(&mission, &summary, create("summary.json")?).context("writing summary.json")?;
+    write_summary_with(&mission, &summary, extra, create("summary.json")?).context("writing summary.json")?;
     for (name, f) in &summary.finals {
         eprintln!(
             "{name}: t = {} s, phase {}, r = [{:.3}, {:.3}, {:.3}] m, v = [{:.6}, {:.6}, {:.6}] m/s, mass {} kg",
@@ -263,6 +354,21 @@ fn run(args: &RunArgs, stop: &Arc<AtomicBool>) -> Result<()> {
         );
     }
     eprintln!("outputs in {} ({} steps, {} rhs evaluations)", dir.display(), summary.steps, summary.rhs_evaluations);
+    Ok(())
+}
+
+/// Real-time mode: the start-up handshake of every vehicle that has guided phases, before the
+/// run (so the pacing does not start with a discovery wait); a peer that does not answer
+/// within the phase's timeout is reported and the run goes on (its commands are latched
+/// whenever they come).
+fn handshake_guided(links: &mut mats::ros::VehicleLinks, mission: &Mission) -> Result<()> {
+    for (vi, v) in mission.vehicles.iter().enumerate() {
+        let timeout = mission.phases.iter().filter(|p| p.vehicle == vi).find_map(|p| p.guidance.as_ref());
+        let Some(g) = timeout else { continue };
+        if !links.handshake(&v.name, g.timeout_s).context("guidance handshake")? {
+            eprintln!("mats: no guidance peer answered the handshake of `{}` within {} s; running on", v.name, g.timeout_s);
+        }
+    }
     Ok(())
 }
 

@@ -180,6 +180,18 @@ pub trait PolledLink {
     }
 }
 
+impl<L: PolledLink + ?Sized> PolledLink for &mut L {
+    fn post(&mut self, query: &GuidanceQuery, timeout_s: f64) -> Result<(), LinkError> {
+        (**self).post(query, timeout_s)
+    }
+    fn poll(&mut self, vehicle: &str, out: &mut Vec<Command>) -> Result<PeerState, LinkError> {
+        (**self).poll(vehicle, out)
+    }
+    fn discarded(&self) -> u64 {
+        (**self).discarded()
+    }
+}
+
 /// Checks a command for a vehicle as the engine will (engines, known phase): used to pick the
 /// newest *valid* command.
 pub type Validator = Box<dyn Fn(&str, &Command) -> bool>;

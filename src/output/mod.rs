@@ -8,7 +8,7 @@ mod summary;
 
 pub use self::csv::CsvSink;
 pub use print::TextPrint;
-pub use summary::write_summary;
+pub use summary::{write_summary, write_summary_with};
 
 use crate::mission::run::PrintPoint;
 use crate::mission::{PhaseEventRecord, Sink};
@@ -38,6 +38,14 @@ impl Sink for FanOut<'_> {
 
     fn event(&mut self, e: &PhaseEventRecord) -> std::io::Result<()> {
         self.sinks.iter_mut().try_for_each(|s| s.event(e))
+    }
+
+    fn guidance(
+        &mut self,
+        query: &crate::cosim::GuidanceQuery,
+        applied: Option<&crate::cosim::Command>,
+    ) -> std::io::Result<()> {
+        self.sinks.iter_mut().try_for_each(|s| s.guidance(query, applied))
     }
 
     fn cancelled(&self) -> bool {

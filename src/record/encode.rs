@@ -2,10 +2,11 @@
 //! mapping with its `next_phase` bookkeeping, and the first error.
 
 use super::convert::{
-    applied_detail, earth_orientation, enu_orientation, event_kind, fill_odometry, fill_transform, set_str,
+    applied_detail, earth_orientation, enu_orientation, fill_odometry, fill_transform, set_str,
     sim_time_ns, stamp, topic_token, wire_quaternion, xyz, PointSample, StateBuilder, CLOCK_QOS, EARTH_FRAME,
     EVENTS_QOS, LAUNCH_SITE_FRAME, TELEMETRY_QOS, TF_QOS, TF_STATIC_QOS,
 };
+use super::events::EventMapper;
 use super::sink::SinkOptions;
 use super::{ChannelId, Qos, RecordError, Recorder, RecordingStats};
 use crate::body::UniformRotation;
@@ -14,10 +15,9 @@ use crate::interface::geometry_msgs::TransformStamped;
 use crate::interface::mats_msgs::{GuidanceCommand, GuidanceQuery, PhaseEvent, VehicleState};
 use crate::interface::nav_msgs::Odometry;
 use crate::interface::rosgraph_msgs::Clock;
-use crate::interface::std_msgs::Header;
 use crate::interface::tf2_msgs::TFMessage;
 use crate::interface::RosMessage;
-use crate::mission::{Mission, PhaseEventKind, PhaseEventRecord};
+use crate::mission::{Mission, PhaseEventRecord};
 use nalgebra::Vector3;
 
 /// Channels and per-vehicle bookkeeping of one vehicle.
@@ -29,14 +29,6 @@ struct VehicleTopics {
     odom: ChannelId,
     query: Option<ChannelId>,
     command: Option<ChannelId>,
-    started: bool,
-}
-
-/// A phase end waiting for the vehicle's next event, which tells its `next_phase`.
-struct PendingEnd {
-    vehicle: usize,
-    ns: u64,
-    msg: PhaseEvent,
 }
 
 /// The recorder and the first error it met.
@@ -92,7 +84,8 @@ pub(super) struct Encoder {
     event: PhaseEvent,
     last_clock_ns: Option<u64>,
     site_written: bool,
-    pending: Vec<PendingEnd>,
+    mapper: EventMapper,
+    mapped: Vec<PhaseEvent>,
     last: Option<(usize, u32, u64)>,
 }
 
@@ -123,7 +116,8 @@ impl Encoder {
             event: PhaseEvent::default(),
             last_clock_ns: None,
             site_written: false,
-            pending: Vec::new(),
+            mapper: EventMapper::new(mission.frame.name()),
+            mapped: Vec::new(),
             last: None,
         };
         for v in &mission.vehicles {
@@ -159,7 +153,6 @@ impl Encoder {
             odom,
             query: None,
             command: None,
-            started: false,
         });
         Some(self.vehicles.len() - 1)
     }
@@ -196,14 +189,15 @@ impl Encoder {
         self.out.put(self.clock, ns, &msg);
     }
 
-    /// Writes `RUN_START` for vehicle `vi` unless it has started.
-    fn ensure_started(&mut self, vi: usize, phase: u32, ns: u64) {
-        if self.vehicles[vi].started {
-            return;
+    /// Writes the events the mapper released, each after `/clock` has reached its stamp.
+    fn write_mapped(&mut self) {
+        let mut mapped = std::mem::take(&mut self.mapped);
+        for m in mapped.drain(..) {
+            let ns = u64::try_from(m.header.stamp.to_nanos()).expect("stamps come from sim_time_ns");
+            self.tick_clock(ns);
+            self.out.put(self.events, ns, &m);
         }
-        self.vehicles[vi].started = true;
-        let name = self.vehicles[vi].name.clone();
-        self.write_event(ns, &name, phase, phase, PhaseEvent::RUN_START, "", "");
+        self.mapped = mapped;
     }
 
     #[allow(clippy::too_many_arguments)]
@@ -221,14 +215,10 @@ impl Encoder {
         self.out.put(self.events, ns, &self.event);
     }
 
-    /// Writes the waiting phase ends and jumps with `next_phase` = `next` (or their own phase).
-    fn flush_pending(&mut self, next: Option<u32>) {
-        for mut p in std::mem::take(&mut self.pending) {
-            if let Some(n) = next {
-                p.msg.next_phase = n;
-            }
-            self.out.put(self.events, p.ns, &p.msg);
-        }
+    /// Writes the waiting phase ends and jumps with `next_phase` = their own phase.
+    fn flush_pending(&mut self) {
+        self.mapper.flush(&mut self.mapped);
+        self.write_mapped();
     }
 
     /// Records a guidance query (lockstep and real-time modes alike) on
@@ -304,7 +294,7 @@ impl Encoder {
             Some((vi, phase, ns)) => (self.vehicles[vi].name.clone(), phase, ns),
             None => (String::new(), 0, 0),
         };
-        self.flush_pending(None);
+        self.flush_pending();
         self.write_event(ns, &vehicle, phase, phase, PhaseEvent::ERROR, "", message);
     }
 
@@ -322,7 +312,7 @@ impl Encoder {
     /// or the first error met (a failed write, a time before T = 0), after finishing the file
     /// as far as it can be.
     pub(super) fn finish(mut self) -> Result<RecordingStats, RecordError> {
-        self.flush_pending(None);
+        self.flush_pending();
         let rec = self.out.rec.take();
         let finished = rec.map(Recorder::finish);
         match (self.out.error.take(), finished) {
@@ -352,7 +342,8 @@ impl Encoder {
         let t_stamp = state.header.stamp;
         let ns = u64::try_from(t_stamp.to_nanos()).expect("sim_time_ns gives non-negative times");
         self.last = Some((vi, phase, ns));
-        self.ensure_started(vi, phase, ns);
+        self.mapper.point(vehicle, phase, stamp(ns), &mut self.mapped);
+        self.write_mapped();
         self.tick_clock(ns);
         let v = &self.vehicles[vi];
         let state = self.builder.message();
@@ -386,38 +377,10 @@ impl Encoder {
         let Some(vi) = self.vehicle_index(&e.vehicle) else {
             return;
         };
-        // The vehicle's next phase start (or mass change) tells the waiting phase ends and
-        // jumps which phase follows; another vehicle's event or the end of the flight says none.
-        let waits = matches!(e.kind, PhaseEventKind::PhaseEnd | PhaseEventKind::Jump);
-        let same = self.pending.first().is_some_and(|p| p.vehicle == vi);
-        match e.kind {
-            PhaseEventKind::PhaseStart | PhaseEventKind::Jettison if same => self.flush_pending(Some(e.phase)),
-            _ if waits && same => {}
-            _ => self.flush_pending(None),
-        }
         self.last = Some((vi, e.phase, ns));
-        let criterion = e.criterion.as_deref().unwrap_or("");
-        let detail = e.detail.as_deref().unwrap_or("");
-        if e.kind == PhaseEventKind::Separation && !self.vehicles[vi].started {
-            self.vehicles[vi].started = true;
-            self.write_event(ns, &e.vehicle, e.phase, e.phase, PhaseEvent::RUN_START, criterion, detail);
-            return;
-        }
-        self.ensure_started(vi, e.phase, ns);
-        if waits {
-            self.tick_clock(ns);
-            let msg = PhaseEvent {
-                header: Header { stamp: stamp(ns), frame_id: self.builder.frame_id().to_string() },
-                vehicle: e.vehicle.clone(),
-                phase: e.phase,
-                next_phase: e.phase,
-                kind: event_kind(e.kind),
-                criterion: criterion.to_string(),
-                detail: detail.to_string(),
-            };
-            self.pending.push(PendingEnd { vehicle: vi, ns, msg });
-            return;
-        }
-        self.write_event(ns, &e.vehicle, e.phase, e.phase, event_kind(e.kind), criterion, detail);
+        self.mapper.event(e, stamp(ns), &mut self.mapped);
+        self.write_mapped();
+        // A held phase end ticks the clock now, as it would have been written now.
+        self.tick_clock(ns);
     }
 }

@@ -25,6 +25,7 @@
 pub mod compare;
 mod convert;
 mod encode;
+mod events;
 mod qos;
 mod reader;
 mod sink;
@@ -38,6 +39,7 @@ pub use convert::{
     topic_token, wire_quaternion, Applied, BodyState, PointSample, StateBuilder, CLOCK_QOS, DEFAULT_NAMESPACE,
     EARTH_FRAME, EVENTS_QOS, LAUNCH_SITE_FRAME, TELEMETRY_QOS, TF_QOS, TF_STATIC_QOS,
 };
+pub use events::EventMapper;
 pub use qos::{Durability, History, Qos, Reliability};
 pub use reader::{read_info, read_messages, AttachmentInfo, BagInfo, MessageIter, RecordedMessage, TopicInfo};
 pub use sink::{RecorderSink, SinkOptions};

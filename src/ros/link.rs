@@ -20,6 +20,7 @@
 use super::convert::{command_from_wire, fill_query};
 use super::node::{not_in_runtime, Named};
 use super::RosError;
+use crate::cosim::realtime::{PeerState, PolledLink};
 use crate::cosim::{Command, GuidanceLink, GuidanceQuery, InterruptKind, LinkAnswer, LinkError};
 use crate::interface::mats_msgs::{self, GuidanceCommand};
 use futures::{pin_mut, StreamExt};
@@ -41,7 +42,7 @@ const MAX_DRAIN: usize = 10_000;
 pub type EpochLabel = Box<dyn Fn(f64, &mut String) + Send>;
 
 /// Counters of a link.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize)]
 pub struct LinkStats {
     /// Calls to `exchange`.
     pub exchanges: u64,
@@ -57,6 +58,8 @@ pub struct LinkStats {
     pub malformed: u64,
     /// Handshake queries sent.
     pub handshake_queries: u64,
+    /// Real-time queries not sent because the reliable send window was full.
+    pub dropped_queries: u64,
     /// Whether a handshake has been answered.
     pub handshake_done: bool,
     /// Whether a peer (a writer on the command topic) has been seen.
@@ -228,6 +231,23 @@ impl RosGuidanceLink {
         })
     }
 
+    /// Runs the start-up handshake now (resending a sequence-0 query every 100 ms) and returns
+    /// whether it was answered within `timeout_s` (0: no limit). Real-time mode calls it before
+    /// the run, so the first queries are not lost to discovery.
+    pub fn handshake(&mut self, timeout_s: f64) -> Result<bool, LinkError> {
+        not_in_runtime().map_err(link_error)?;
+        let deadline = (timeout_s > 0.0 && timeout_s.is_finite())
+            .then(|| Instant::now() + Duration::from_secs_f64(timeout_s));
+        set_str(&mut self.msg.header.frame_id, &self.frame_id);
+        self.msg.sequence = 0;
+        self.msg.interrupt = mats_msgs::GuidanceQuery::HANDSHAKE;
+        self.msg.engine_count = self.engine_count;
+        self.msg.timeout_s = if deadline.is_some() { timeout_s } else { 0.0 };
+        let done = matches!(self.wait(deadline, true)?, Some(Waited::Answer(_)));
+        self.stats.handshake_done |= done;
+        Ok(done)
+    }
+
     /// Converts one wait into an answer and counts it.
     fn answer(&mut self, w: Option<Waited>) -> LinkAnswer {
         match w {
@@ -298,5 +318,67 @@ impl GuidanceLink for RosGuidanceLink {
 
     fn discarded(&self) -> u64 {
         self.stats.stale + self.stats.malformed
+    }
+}
+
+fn set_str(out: &mut String, s: &str) {
+    out.clear();
+    out.push_str(s);
+}
+
+impl PolledLink for RosGuidanceLink {
+    /// Publishes `query` without waiting; a full reliable send window drops it (counted in
+    /// `dropped_queries`) rather than stall a real-time run.
+    fn post(&mut self, query: &GuidanceQuery, timeout_s: f64) -> Result<(), LinkError> {
+        self.epoch_buf.clear();
+        if let Some(label) = &self.epoch_label {
+            label(query.state.s.t_s, &mut self.epoch_buf);
+        }
+        let wire_timeout_s = if timeout_s > 0.0 && timeout_s.is_finite() { timeout_s } else { 0.0 };
+        fill_query(&mut self.msg, query, &self.frame_id, &self.epoch_buf, self.engine_count, wire_timeout_s)
+            .map_err(link_error)?;
+        self.stats.exchanges += 1;
+        match publish(&self.query_pub, &self.msg) {
+            Err(LinkError::Transport(e)) if e.kind() == io::ErrorKind::WouldBlock => {
+                self.stats.dropped_queries += 1;
+                Ok(())
+            }
+            other => other,
+        }
+    }
+
+    /// Takes every command waiting (handshake answers ignored, undecodable ones counted).
+    fn poll(&mut self, _vehicle: &str, out: &mut Vec<Command>) -> Result<PeerState, LinkError> {
+        for _ in 0..MAX_DRAIN {
+            match self.command_sub.take() {
+                Ok(Some((c, _))) => {
+                    self.stats.peer_seen = true;
+                    if c.sequence == 0 {
+                        continue;
+                    }
+                    match command_from_wire(c) {
+                        Ok(cmd) => {
+                            self.stats.answered += 1;
+                            out.push(cmd);
+                        }
+                        Err(_) => self.stats.malformed += 1,
+                    }
+                }
+                Ok(None) => break,
+                Err(_) => self.stats.malformed += 1,
+            }
+        }
+        if writer_count(&self.ctx, &self.command_topic_dds) > 0 {
+            self.stats.peer_seen = true;
+            Ok(PeerState::Present)
+        } else if self.stats.peer_seen {
+            Ok(PeerState::Gone)
+        } else {
+            Ok(PeerState::Present)
+        }
+    }
+
+    fn discarded(&self) -> u64 {
+        self.stats.malformed
     }
 }

@@ -1,20 +1,30 @@
 //! The engine's outputs on the bus: a [`Sink`] that publishes `/clock`, each vehicle's state,
 //! odometry and `/tf` at every print point (guidance interrupts included), and every phase
-//! event; and a [`GuidanceLink`] that routes each vehicle's queries to its own lockstep link.
+//! event; and a [`GuidanceLink`] that routes each vehicle's queries to its own lockstep link
+//! (or, as a [`PolledLink`], to the real-time latch).
+//!
+//! Events go through the recorder's [`EventMapper`], so `<ns>/events` carries the same
+//! messages live as in the recording: `RUN_START` per vehicle, phase ends and jumps with their
+//! `next_phase` (published when the next phase starts), `ERROR` from [`RosSink::publish_error`].
 
 use super::{RosError, RosGuidanceLink, RosNode};
-use crate::cosim::{GuidanceLink, GuidanceQuery, LinkAnswer, LinkError};
+use crate::cosim::realtime::{PeerState, PolledLink};
+use crate::cosim::{Command, GuidanceLink, GuidanceQuery, LinkAnswer, LinkError};
+use crate::interface::builtin_interfaces::Time;
 use crate::interface::mats_msgs::PhaseEvent;
-use crate::interface::std_msgs::Header;
 use crate::mission::run::PrintPoint;
 use crate::mission::{Mission, PhaseEventRecord, Sink};
-use crate::record::{earth_orientation, event_kind, StateBuilder};
+use crate::record::{earth_orientation, EventMapper, StateBuilder};
 
 /// Publishes print points and events on ROS 2.
 pub struct RosSink<'a> {
     node: &'a mut RosNode,
     states: StateBuilder,
     rotation: crate::body::UniformRotation,
+    events: EventMapper,
+    mapped: Vec<PhaseEvent>,
+    /// Vehicle, phase and stamp of the last message, for an `ERROR` event.
+    last: Option<(String, u32, Time)>,
     /// The first publish error, reported by [`RosSink::finish`].
     error: Option<RosError>,
 }
@@ -25,12 +35,43 @@ impl<'a> RosSink<'a> {
         for v in &mission.vehicles {
             node.add_vehicle(&v.name)?;
         }
-        Ok(RosSink { node, states: StateBuilder::new(mission), rotation: mission.body.rotation, error: None })
+        let events = EventMapper::new(&node.config().frame_id);
+        Ok(RosSink {
+            node,
+            states: StateBuilder::new(mission),
+            rotation: mission.body.rotation,
+            events,
+            mapped: Vec::new(),
+            last: None,
+            error: None,
+        })
     }
 
-    /// The first publish error, if any.
-    pub fn finish(self) -> Result<(), RosError> {
+    /// Publishes the phase ends still held (their `next_phase` unknown) and returns the first
+    /// publish error, if any.
+    pub fn finish(mut self) -> Result<(), RosError> {
+        self.events.flush(&mut self.mapped);
+        self.publish_mapped();
         self.error.map_or(Ok(()), Err)
+    }
+
+    /// Publishes that the run stopped on an error: the held phase ends, then an `ERROR` event
+    /// with `message` as detail at the vehicle, phase and time of the last message.
+    pub fn publish_error(&mut self, message: &str) {
+        self.events.flush(&mut self.mapped);
+        let (vehicle, phase, stamp) = self.last.clone().unwrap_or_default();
+        let m = self.events.message(stamp, &vehicle, phase, PhaseEvent::ERROR, "", message);
+        self.mapped.push(m);
+        self.publish_mapped();
+    }
+
+    fn publish_mapped(&mut self) {
+        let mut mapped = std::mem::take(&mut self.mapped);
+        for m in mapped.drain(..) {
+            let r = self.node.publish_event(&m);
+            self.keep(r);
+        }
+        self.mapped = mapped;
     }
 
     fn keep(&mut self, r: Result<(), RosError>) {
@@ -48,6 +89,12 @@ impl Sink for RosSink<'_> {
         match self.states.build(p) {
             Ok(state) => {
                 let state = state.clone();
+                match self.last.as_mut() {
+                    Some((v, ph, t)) if v == p.vehicle && *ph == p.phase => *t = state.header.stamp,
+                    _ => self.last = Some((p.vehicle.to_owned(), p.phase, state.header.stamp)),
+                }
+                self.events.point(p.vehicle, p.phase, state.header.stamp, &mut self.mapped);
+                self.publish_mapped();
                 let r = self.node.publish_state(&state, Some(&q));
                 self.keep(r);
             }
@@ -57,19 +104,16 @@ impl Sink for RosSink<'_> {
     }
 
     fn event(&mut self, e: &PhaseEventRecord) -> std::io::Result<()> {
-        let stamp =
-            crate::interface::builtin_interfaces::Time::from_nanos((e.t_s * 1e9).round() as i64).unwrap_or_default();
-        let ev = PhaseEvent {
-            header: Header { stamp, frame_id: self.node.config().frame_id.clone() },
-            vehicle: e.vehicle.clone(),
-            phase: e.phase,
-            next_phase: 0,
-            kind: event_kind(e.kind),
-            criterion: e.criterion.clone().unwrap_or_default(),
-            detail: e.detail.clone().unwrap_or_default(),
+        let stamp = match super::time_from_s(e.t_s) {
+            Ok(t) => t,
+            Err(err) => {
+                self.keep(Err(err));
+                return Ok(());
+            }
         };
-        let r = self.node.publish_event(&ev);
-        self.keep(r);
+        self.last = Some((e.vehicle.clone(), e.phase, stamp));
+        self.events.event(e, stamp, &mut self.mapped);
+        self.publish_mapped();
         Ok(())
     }
 }
@@ -107,6 +151,42 @@ impl GuidanceLink for VehicleLinks {
     }
 
     fn discarded(&self) -> u64 {
-        self.links.iter().map(|(_, l)| l.discarded()).sum()
+        self.links.iter().map(|(_, l)| GuidanceLink::discarded(l)).sum()
+    }
+}
+
+impl VehicleLinks {
+    /// Runs the start-up handshake of `vehicle`'s link (see [`RosGuidanceLink::handshake`]);
+    /// false when it was not answered within `timeout_s` or the vehicle has no link.
+    pub fn handshake(&mut self, vehicle: &str, timeout_s: f64) -> Result<bool, LinkError> {
+        match self.links.iter_mut().find(|(n, _)| n == vehicle) {
+            Some((_, link)) => link.handshake(timeout_s),
+            None => Ok(false),
+        }
+    }
+
+    /// The counters of every vehicle's link.
+    pub fn stats(&self) -> Vec<(String, super::LinkStats)> {
+        self.links.iter().map(|(n, l)| (n.clone(), l.stats())).collect()
+    }
+}
+
+impl PolledLink for VehicleLinks {
+    fn post(&mut self, query: &GuidanceQuery, timeout_s: f64) -> Result<(), LinkError> {
+        match self.links.iter_mut().find(|(n, _)| n == query.vehicle) {
+            Some((_, link)) => link.post(query, timeout_s),
+            None => Ok(()),
+        }
+    }
+
+    fn poll(&mut self, vehicle: &str, out: &mut Vec<Command>) -> Result<PeerState, LinkError> {
+        match self.links.iter_mut().find(|(n, _)| n == vehicle) {
+            Some((_, link)) => link.poll(vehicle, out),
+            None => Ok(PeerState::Gone),
+        }
+    }
+
+    fn discarded(&self) -> u64 {
+        self.links.iter().map(|(_, l)| PolledLink::discarded(l)).sum()
     }
 }
