@@ -227,6 +227,9 @@ fn run(args: &RunArgs, stop: &Arc<AtomicBool>) -> Result<()> {
                 // Before the publisher: a state goes out when it is due on the wall clock.
                 fan.push(p);
             }
+            // Before the first state goes out, so the peer has matched every topic by then.
+            handshake_guided(&mut links, &mission)?;
+            ros.settle_discovery();
             let result = {
                 fan.push(&mut ros);
                 match realtime {
@@ -235,7 +238,6 @@ fn run(args: &RunArgs, stop: &Arc<AtomicBool>) -> Result<()> {
                         (r, None)
                     }
                     Some(_) => {
-                        handshake_guided(&mut links, &mission)?;
                         let mut rt = mats::cosim::RealtimeLink::new(
                             &mut links,
                             mats::cosim::SystemClock::default(),
@@ -357,10 +359,12 @@ fn run(args: &RunArgs, stop: &Arc<AtomicBool>) -> Result<()> {
     Ok(())
 }
 
-/// Real-time mode: the start-up handshake of every vehicle that has guided phases, before the
-/// run (so the pacing does not start with a discovery wait); a peer that does not answer
-/// within the phase's timeout is reported and the run goes on (its commands are latched
-/// whenever they come).
+/// The start-up handshake of every vehicle that has guided phases, before the run: the peer
+/// has then discovered the engine's topics before the first state is published (volatile
+/// topics lose what was sent before), and real-time pacing does not start with a discovery
+/// wait. A peer that does not answer within the phase's timeout is reported and the run goes
+/// on (lockstep: the first interrupt retries the handshake and its policy applies;
+/// real-time: commands are latched whenever they come).
 fn handshake_guided(links: &mut mats::ros::VehicleLinks, mission: &Mission) -> Result<()> {
     for (vi, v) in mission.vehicles.iter().enumerate() {
         let timeout = mission.phases.iter().filter(|p| p.vehicle == vi).find_map(|p| p.guidance.as_ref());

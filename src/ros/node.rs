@@ -261,6 +261,35 @@ impl RosNode {
         create_named(&mut self.node, name, topic.to_owned(), type_name, qos)
     }
 
+    /// Waits until the readers discovered on this node's topics have not changed for `quiet`
+    /// (at most `max`), and returns how many there are: after a guidance handshake the peer's
+    /// other endpoints may still be announcing, and a volatile topic loses what is published
+    /// before its reader is matched.
+    pub fn settle_discovery(&self, quiet: std::time::Duration, max: std::time::Duration) -> usize {
+        let start = std::time::Instant::now();
+        let count = || {
+            let ns = format!("rt{}/", self.cfg.namespace.trim_end_matches('/'));
+            self.ctx
+                .domain_participant()
+                .discovered_readers()
+                .iter()
+                .filter(|r| {
+                    let t = &r.subscription_topic_data.topic_name;
+                    t.starts_with(&ns) || t == "rt/clock" || t == "rt/tf" || t == "rt/tf_static"
+                })
+                .count()
+        };
+        let (mut last, mut since) = (count(), std::time::Instant::now());
+        while start.elapsed() < max && since.elapsed() < quiet {
+            std::thread::sleep(std::time::Duration::from_millis(10));
+            let n = count();
+            if n != last {
+                (last, since) = (n, std::time::Instant::now());
+            }
+        }
+        last
+    }
+
     /// How many readers of other participants are discovered on `topic` (a full ROS name).
     pub fn subscriber_count(&self, topic: &str) -> usize {
         let dds = format!("rt{topic}");

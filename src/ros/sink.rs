@@ -55,6 +55,12 @@ impl<'a> RosSink<'a> {
         self.error.map_or(Ok(()), Err)
     }
 
+    /// Waits (up to 2 s) until the discovered subscribers of the node's topics have not changed
+    /// for 200 ms, so the first states reach subscribers that are already running.
+    pub fn settle_discovery(&self) -> usize {
+        self.node.settle_discovery(std::time::Duration::from_millis(200), std::time::Duration::from_secs(2))
+    }
+
     /// Publishes that the run stopped on an error: the held phase ends, then an `ERROR` event
     /// with `message` as detail at the vehicle, phase and time of the last message.
     pub fn publish_error(&mut self, message: &str) {
