@@ -370,7 +370,10 @@ fn handshake_guided(links: &mut mats::ros::VehicleLinks, mission: &Mission) -> R
         let timeout = mission.phases.iter().filter(|p| p.vehicle == vi).find_map(|p| p.guidance.as_ref());
         let Some(g) = timeout else { continue };
         if !links.handshake(&v.name, g.timeout_s).context("guidance handshake")? {
-            eprintln!("mats: no guidance peer answered the handshake of `{}` within {} s; running on", v.name, g.timeout_s);
+            eprintln!(
+                "mats: no guidance peer answered the handshake of `{}` within {} s; running on",
+                v.name, g.timeout_s
+            );
         }
     }
     Ok(())

@@ -115,7 +115,12 @@ impl<C: WallClock> Pacer<C> {
         if !(factor.is_finite() && factor > 0.0) {
             return Err(RealtimeError::Factor(factor));
         }
-        Ok(Pacer { clock, anchor: None, latest_s: f64::NEG_INFINITY, stats: PacingStats { factor, ..Default::default() } })
+        Ok(Pacer {
+            clock,
+            anchor: None,
+            latest_s: f64::NEG_INFINITY,
+            stats: PacingStats { factor, ..Default::default() },
+        })
     }
 
     /// Waits until sim time `t_s` is due on the wall clock, or counts how late it is.
@@ -263,7 +268,14 @@ pub struct RealtimeLink<L: PolledLink, C: WallClock> {
 impl<L: PolledLink, C: WallClock> RealtimeLink<L, C> {
     /// Wraps `inner`; `validate` tells valid commands (see [`mission_validator`]).
     pub fn new(inner: L, clock: C, validate: Validator) -> Self {
-        RealtimeLink { inner, clock, validate, latches: Vec::new(), buf: Vec::with_capacity(16), stats: LatchStats::default() }
+        RealtimeLink {
+            inner,
+            clock,
+            validate,
+            latches: Vec::new(),
+            buf: Vec::with_capacity(16),
+            stats: LatchStats::default(),
+        }
     }
 
     /// The counters so far.

@@ -159,7 +159,8 @@ fn latch_hands_an_invalid_newest_answer_to_the_engine() {
     link.inbox.borrow_mut().push(throttle(1, 2.0));
     // No valid answer: the invalid one goes to the engine, which rejects it with an event.
     assert_eq!(rt.exchange(&query(2, &d), 5.0).unwrap(), LinkAnswer::Command(throttle(1, 2.0)));
-    let bad = Command { attitude: AttitudeCommand::BodyRates(Vector3::new(f64::INFINITY, 0.0, 0.0)), ..Command::hold(2) };
+    let bad =
+        Command { attitude: AttitudeCommand::BodyRates(Vector3::new(f64::INFINITY, 0.0, 0.0)), ..Command::hold(2) };
     link.inbox.borrow_mut().extend([throttle(2, 3.0), bad.clone()]);
     assert_eq!(rt.exchange(&query(3, &d), 5.0).unwrap(), LinkAnswer::Command(bad));
     assert_eq!(rt.stats().rejected, 1);

@@ -2,9 +2,9 @@
 //! mapping with its `next_phase` bookkeeping, and the first error.
 
 use super::convert::{
-    applied_detail, earth_orientation, enu_orientation, fill_odometry, fill_transform, set_str,
-    sim_time_ns, stamp, topic_token, wire_quaternion, xyz, PointSample, StateBuilder, CLOCK_QOS, EARTH_FRAME,
-    EVENTS_QOS, LAUNCH_SITE_FRAME, TELEMETRY_QOS, TF_QOS, TF_STATIC_QOS,
+    applied_detail, earth_orientation, enu_orientation, fill_odometry, fill_transform, set_str, sim_time_ns, stamp,
+    topic_token, wire_quaternion, xyz, PointSample, StateBuilder, CLOCK_QOS, EARTH_FRAME, EVENTS_QOS,
+    LAUNCH_SITE_FRAME, TELEMETRY_QOS, TF_QOS, TF_STATIC_QOS,
 };
 use super::events::EventMapper;
 use super::sink::SinkOptions;

@@ -67,7 +67,15 @@ impl EventMapper {
     }
 
     /// The message of an event of `kind` (a `PhaseEvent` constant) with `next_phase` = `phase`.
-    pub fn message(&self, stamp: Time, vehicle: &str, phase: u32, kind: u8, criterion: &str, detail: &str) -> PhaseEvent {
+    pub fn message(
+        &self,
+        stamp: Time,
+        vehicle: &str,
+        phase: u32,
+        kind: u8,
+        criterion: &str,
+        detail: &str,
+    ) -> PhaseEvent {
         let mut m = PhaseEvent {
             header: Header { stamp, frame_id: String::new() },
             vehicle: vehicle.to_owned(),

@@ -236,8 +236,8 @@ impl RosGuidanceLink {
     /// the run, so the first queries are not lost to discovery.
     pub fn handshake(&mut self, timeout_s: f64) -> Result<bool, LinkError> {
         not_in_runtime().map_err(link_error)?;
-        let deadline = (timeout_s > 0.0 && timeout_s.is_finite())
-            .then(|| Instant::now() + Duration::from_secs_f64(timeout_s));
+        let deadline =
+            (timeout_s > 0.0 && timeout_s.is_finite()).then(|| Instant::now() + Duration::from_secs_f64(timeout_s));
         set_str(&mut self.msg.header.frame_id, &self.frame_id);
         self.msg.sequence = 0;
         self.msg.interrupt = mats_msgs::GuidanceQuery::HANDSHAKE;
