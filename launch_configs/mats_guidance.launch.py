@@ -17,9 +17,11 @@ ARGUMENTS = [
     ("vehicle", "ascent", "Vehicle the guidance node steers (its name in the deck)."),
     ("namespace", "/mats", "Namespace of the mats topics (absolute, no trailing slash); both processes must agree."),
     ("domain", "0", "DDS domain (ROS_DOMAIN_ID, 0-232) of both processes."),
-    ("realtime", "0", "Pace the simulation at this multiple of wall-clock time; 0 runs as fast as lockstep allows."),
-    ("timeout", "5.0", "Wall-clock seconds mats waits for each guidance answer before the phase's timeout policy "
-                       "applies; 0 waits without limit."),
+    ("realtime", "0", "Pace the simulation at this multiple of wall-clock time (queries then do not block: the newest "
+                      "valid command is applied at the next interrupt); 0 is lockstep, as fast as the guidance answers."),
+    ("timeout", "5.0", "Wall-clock seconds mats waits for each guidance answer (real-time: without any answer) "
+                       "before the phase's timeout policy applies; replaces every guided phase's timeout_s; "
+                       "0 waits without limit."),
     ("mats", "mats", "The mats executable (e.g. target/release/mats)."),
     ("guidance", "target/release/examples/guidance_node",
      "The guidance node executable: the Rust example (cargo build --release --example guidance_node); "

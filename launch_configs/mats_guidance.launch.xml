@@ -9,8 +9,8 @@
   <arg name="vehicle" default="ascent" description="Vehicle the guidance node steers (its name in the deck)."/>
   <arg name="namespace" default="/mats" description="Namespace of the mats topics (absolute, no trailing slash); both processes must agree."/>
   <arg name="domain" default="0" description="DDS domain (ROS_DOMAIN_ID, 0-232) of both processes."/>
-  <arg name="realtime" default="0" description="Pace the simulation at this multiple of wall-clock time; 0 runs as fast as lockstep allows."/>
-  <arg name="timeout" default="5.0" description="Wall-clock seconds mats waits for each guidance answer before the phase's timeout policy applies; 0 waits without limit."/>
+  <arg name="realtime" default="0" description="Pace the simulation at this multiple of wall-clock time (queries then do not block: the newest valid command is applied at the next interrupt); 0 is lockstep, as fast as the guidance answers."/>
+  <arg name="timeout" default="5.0" description="Wall-clock seconds mats waits for each guidance answer (real-time: without any answer) before the phase's timeout policy applies; replaces every guided phase's timeout_s; 0 waits without limit."/>
   <arg name="mats" default="mats" description="The mats executable (e.g. target/release/mats)."/>
   <arg name="guidance" default="target/release/examples/guidance_node" description="The guidance node executable: the Rust example (cargo build --release --example guidance_node); it takes --namespace, --vehicle and --domain."/>
 

@@ -36,6 +36,14 @@
 //! Foxglove or RViz: the Earth-centred coordinates (~6.4e6 m) jitter in single-precision 3D
 //! views; the chain is composed in double precision first.
 //!
+//! # Real-time mode
+//! `mats run --ros --realtime FACTOR` wraps the per-vehicle links ([`VehicleLinks`], a
+//! [`crate::cosim::realtime::PolledLink`]) in [`crate::cosim::RealtimeLink`] and paces print
+//! points with [`crate::cosim::Pacer`]: queries are published without waiting, commands are
+//! taken from the reader at the next interrupt. The handshake runs before the run in both
+//! modes, followed by [`RosSink::settle_discovery`], so the first states reach peers that were
+//! already running.
+//!
 //! # Threads
 //! The node owns a tokio runtime with one worker (the ros2-client spinner) plus RustDDS's own
 //! event-loop thread; a guidance exchange runs on the caller's thread (`block_on`).
