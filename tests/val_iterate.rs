@@ -148,3 +148,34 @@ fn err_iterator_inputs_rejected_with_reason() {
     let err = solve(&mission, "targeting.toml", None).expect_err("no start value");
     assert!(err.to_string().contains("give `start`"), "{err}");
 }
+
+/// The shipped two-burn GEO deck converges within its trajectory budget and its converged
+/// trajectory, flown again from the returned overrides, meets both goals (regression of the
+/// deck: the goals are its own).
+#[test]
+fn regress_gto_to_geo_deck_converges() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("launch_configs/gto_to_geo_targeted.toml");
+    let mission = mats::deck::load_file(&path, &[]).expect("deck loads");
+    let s = solve(&mission, "gto_to_geo_targeted.toml", path.parent()).expect("iterates");
+    assert!(s.converged, "{}", s.report);
+    assert!(s.trajectories <= 30, "{} trajectories\n{}", s.trajectories, s.report);
+    let flown = mats::deck::load_file(&path, &s.overrides).expect("deck loads");
+    let mut sink = Quiet;
+    let summary = mats::mission::run(&flown, &mut sink).expect("runs");
+    let at = |phase: u32| summary.phase_ends.iter().rev().find(|e| e.phase == phase).expect("phase flown").d;
+    let apogee_km = at(30).geo.alt_m / 1e3;
+    let sma_km = at(40).el.sma_m / 1e3;
+    assert!((apogee_km - 35786.0).abs() <= 0.01, "apogee {apogee_km} km");
+    assert!((sma_km - 42164.137).abs() <= 0.01, "sma {sma_km} km");
+}
+
+struct Quiet;
+
+impl mats::mission::Sink for Quiet {
+    fn print_point(&mut self, _p: &mats::mission::run::PrintPoint) -> std::io::Result<()> {
+        Ok(())
+    }
+    fn event(&mut self, _e: &mats::mission::PhaseEventRecord) -> std::io::Result<()> {
+        Ok(())
+    }
+}

@@ -8,6 +8,9 @@ use nalgebra::{DMatrix, DVector};
 
 /// Relative singular-value cut-off of the least-squares solution.
 const SVD_CUTOFF: f64 = 1e-12;
+/// A correction must lower the squared error by this fraction to count as an improvement
+/// (so an input the goals do not respond to stops the iteration instead of creeping).
+const STALL_REL: f64 = 1e-9;
 /// Step halvings tried with fresh partials before giving up.
 const MAX_HALVINGS: u32 = 8;
 
@@ -129,7 +132,7 @@ pub fn solve<E>(
             }
             let xt: Vec<f64> = (0..n).map(|k| (x[k] + dx[k]).clamp(bounds[k].min, bounds[k].max)).collect();
             let rt = fly(&xt, Flown::Rejected, &mut trials)?;
-            if norm2(&rt) < norm2(&r) {
+            if norm2(&rt) < norm2(&r) * (1.0 - STALL_REL) {
                 if let Some(t) = trials.last_mut() {
                     t.kind = Flown::Nominal;
                 }
