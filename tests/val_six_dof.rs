@@ -252,3 +252,31 @@ fn err_initial_quaternion_must_be_a_rotation() {
     let points = fly(&base, &good);
     assert!((points[0].euler_ned.yaw_rad.to_degrees() - 90.0).abs() < 1e-9, "{:?}", points[0].euler_ned);
 }
+
+/// In a 6DOF phase the attitude is a state: a guidance command that sets it is rejected with
+/// the reason (policy hold applies), while a throttle-only command is applied.
+#[test]
+fn err_attitude_command_in_six_dof_phase_is_rejected() {
+    use mats::mission::PhaseEventKind;
+    let text = free_body_deck([2.0, 3.0, 4.0, 0.0, 0.0, 0.0], [0.0; 3])
+        + r#"
+[[command]]
+sequence = 1
+attitude_quat = [1.0, 0.0, 0.0, 0.0]
+
+[[command]]
+sequence = 2
+"#;
+    let set = [
+        "phase.1.guidance={ every_s = 1.0, timeout_s = 1.0, on_timeout = \"hold\" }".to_string(),
+        "phase.1.duration_s=2.5".into(),
+    ];
+    let mission = mats::deck::load_str(&text, "test.toml", &set).expect("deck loads");
+    let mut sink = common::Events::default();
+    mats::mission::run(&mission, &mut sink).expect("runs");
+    let rejected: Vec<_> = sink.0.iter().filter(|e| e.kind == PhaseEventKind::CommandRejected).collect();
+    assert_eq!(rejected.len(), 1, "{:#?}", sink.0);
+    assert!(rejected[0].detail.as_deref().unwrap_or("").contains("attitude follows the moments"), "{rejected:?}");
+    // Commands 2 (throttle only) and 3 (the script holds past its end) are applied.
+    assert_eq!(sink.0.iter().filter(|e| e.kind == PhaseEventKind::Interrupt).count(), 2, "{:#?}", sink.0);
+}

@@ -829,6 +829,14 @@ fn interrupt(
             PhaseEventKind::CommandRejected,
             format!("answer carries sequence {} for query {sequence}", c.sequence),
         )),
+        LinkAnswer::Command(c) if phase.six_dof && !matches!(c.attitude, AttitudeCommand::Hold) => Err((
+            PhaseEventKind::CommandRejected,
+            format!(
+                "command {}: phase {} is 6DOF, where the attitude follows the moments; send throttle, \
+                 engine and phase requests with attitude hold",
+                c.sequence, phase.id
+            ),
+        )),
         LinkAnswer::Command(c) => c
             .validate(engines, |p| mission.phase(p).is_some_and(|q| q.vehicle == phase.vehicle))
             .map_err(|e| (PhaseEventKind::CommandRejected, e.to_string())),
