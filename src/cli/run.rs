@@ -209,6 +209,10 @@ fn run(args: &RunArgs, stop: &Arc<AtomicBool>) -> Result<()> {
     writeln!(print_out)?;
     let mut csv = CsvSink::new(create("trajectory.csv")?, &mission.output.csv_extra)?;
     let mut print = TextPrint::new(print_out, &mission.output.print);
+    let mut stm = match mission.phases.iter().any(|p| p.variational) {
+        true => Some(mats::output::StmCsv::new(create("stm.csv")?)?),
+        false => None,
+    };
     let record_path = (!args.no_record).then(|| args.record.clone().unwrap_or_else(|| dir.join("run.mcap")));
     let mut recorder = match &record_path {
         Some(path) => {
@@ -231,6 +235,9 @@ fn run(args: &RunArgs, stop: &Arc<AtomicBool>) -> Result<()> {
         let mut fan = FanOut::new();
         fan.push(&mut csv);
         fan.push(&mut print);
+        if let Some(s) = stm.as_mut() {
+            fan.push(s);
+        }
         if let Some(r) = recorder.as_mut() {
             fan.push(r);
         }

@@ -373,6 +373,8 @@ pub struct PhaseInput {
     pub guidance: Option<GuidanceInput>,
     /// Degrees of freedom: 3 (point mass, attitude from steering) or 6 (rigid body).
     pub dof: Option<u8>,
+    /// Integrate the state transition matrix with the trajectory (3DOF).
+    pub variational: Option<bool>,
     /// Attitude at the phase start (applies to this phase only).
     pub attitude_init: Option<AttitudeInitInput>,
     /// Whether the vehicle's ablation tables act (carries over; default false).

@@ -9,6 +9,7 @@ mod forces;
 mod point_mass;
 pub mod rigid_body;
 pub mod six_dof;
+pub mod variational;
 
 pub use forces::{build_forces, CentralGravity, DynamicsError, Forces, RunContext, ThirdBody};
 pub use point_mass::{PointMass3Dof, Propulsion, ABLATED_INDEX, FULL_DIM, MASS_INDEX, QUAT_INDEX};

@@ -7,6 +7,12 @@ use crate::cosim::{
     AttitudeCommand, Command, GuidanceLink, GuidanceQuery, InterruptKind, LinkAnswer, PhaseRequest, TimeoutPolicy,
 };
 use crate::dynamics::six_dof::{set_rotation, DIM_6DOF};
+use crate::dynamics::variational::STM_LEN;
+
+/// The longest state vector a phase integrates: the 3DOF full layout with the STM (the 6DOF
+/// state is shorter).
+const MAX_STATE: usize = crate::dynamics::FULL_DIM + STM_LEN;
+const _: () = assert!(DIM_6DOF <= MAX_STATE);
 use crate::dynamics::{build_forces, DynamicsError, Flight, PointMass3Dof, Propulsion, RigidBody, RunContext};
 use crate::integrate::{IntegrateError, Integrator, StepOutcome};
 use crate::phase::locate::illinois;
@@ -336,6 +342,8 @@ struct FlightState {
     attitude: UnitQuaternion<f64>,
     /// Body rates relative to inertial space at the end of the last phase, body axes, rad/s.
     omega_body_rad_s: Vector3<f64>,
+    /// State transition matrix since the start of the variational phases (row-major).
+    stm: Option<[f64; STM_LEN]>,
     /// The vehicle's launch frame.
     launch: LaunchFrame,
     /// Everything derived at the end of the last phase flown.
@@ -370,6 +378,7 @@ fn fly(
         propellant: vehicle.propellant_kg,
         attitude: crate::steering::attitude_from_x(&launch.up, &-launch.downrange, &launch.crossrange()),
         omega_body_rad_s: Vector3::zeros(),
+        stm: None,
         launch,
         end: None,
     };
@@ -557,7 +566,7 @@ fn fly_phase(
         (true, Some(cfg)) => Some(RigidBody::new(cfg, st.mass).map_err(|e| model_err(t0, e.into()))?),
         _ => None,
     };
-    let mut sys = Flight { tr, rigid };
+    let mut sys = Flight { tr, rigid, variational_base: None };
     let guided_engines = phase.guidance.is_some() && !vehicle.engines.is_empty();
     let carries_mass = guided_engines || sys.tr.powered();
     let dim = if phase.six_dof {
@@ -567,11 +576,19 @@ fn fly_phase(
     } else {
         sys.dim()
     };
-    let mut y = [0.0; DIM_6DOF];
+    let base_dim = dim;
+    let dim = if phase.variational { base_dim + STM_LEN } else { base_dim };
+    if phase.variational {
+        sys.variational_base = Some(base_dim);
+    }
+    let mut y = [0.0; MAX_STATE];
     let y = &mut y[..dim];
-    PointMass3Dof::pack_state(&st.rv, st.mass, &st.attitude, y);
+    PointMass3Dof::pack_state(&st.rv, st.mass, &st.attitude, &mut y[..base_dim]);
     if phase.six_dof {
         set_rotation(y, &st.attitude, &st.omega_body_rad_s);
+    }
+    if phase.variational {
+        y[base_dim..].copy_from_slice(&st.stm.unwrap_or_else(crate::dynamics::variational::identity));
     }
     let derive = |sys: &mut Flight, tt: f64, yy: &[f64]| Derived::new(&sys.sample(tt, t0, yy), &mission.body);
     // The phase's criteria, plus burn-out when engines burn.
@@ -591,6 +608,7 @@ fn fly_phase(
         st.propellant = s.propellant_kg;
         st.attitude = s.attitude;
         st.omega_body_rad_s = s.omega_body_rad_s;
+        st.stm = s.stm;
     };
 
     let d0 = derive(&mut sys, t0, y);
@@ -629,7 +647,7 @@ fn fly_phase(
     let every = phase.guidance.as_ref().and_then(|g| g.every_s);
     let mut next_interrupt = every.map(|dt| t0 + dir * dt);
     let mut k_interrupt = 1u64;
-    let mut buf = [0.0; DIM_6DOF];
+    let mut buf = [0.0; MAX_STATE];
     let buf = &mut buf[..dim];
     let horizon = dir * f64::MAX;
     loop {
@@ -746,7 +764,7 @@ fn fly_phase(
                     return Ok(stop);
                 }
                 // A command changes the right-hand side: restart (multistep methods rebuild).
-                let mut yy = [0.0; DIM_6DOF];
+                let mut yy = [0.0; MAX_STATE];
                 yy[..dim].copy_from_slice(integ.y());
                 if phase.six_dof {
                     // Project the quaternion back onto the unit sphere at the restart.
@@ -929,7 +947,7 @@ fn locate_crossing(
     (a, ga, b, gb): (f64, f64, f64, f64),
     derive: &impl Fn(&mut Flight, f64, &[f64]) -> Derived,
 ) -> Result<f64, IntegrateError> {
-    let mut buf = [0.0; DIM_6DOF];
+    let mut buf = [0.0; MAX_STATE];
     let dim = integ.dim();
     let buf = &mut buf[..dim];
     let (t_prev, t_end) = (integ.t_prev(), integ.t());

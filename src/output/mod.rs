@@ -4,10 +4,12 @@
 
 mod csv;
 mod print;
+mod stm;
 mod summary;
 
 pub use self::csv::CsvSink;
 pub use print::TextPrint;
+pub use stm::StmCsv;
 pub use summary::{write_summary, write_summary_with};
 
 use crate::mission::run::PrintPoint;

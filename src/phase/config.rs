@@ -224,6 +224,8 @@ pub struct Phase {
     pub guidance: Option<GuidanceConfig>,
     /// Whether the phase integrates the rigid-body rotation (6DOF) instead of steering (3DOF).
     pub six_dof: bool,
+    /// Whether the phase integrates the variational equations (the state transition matrix).
+    pub variational: bool,
     /// Attitude set at the phase start before the law takes effect (not carried over).
     #[serde(skip)]
     pub attitude_init: Option<crate::steering::AttitudeInit>,

@@ -70,6 +70,9 @@ pub struct Sample {
     pub aero_force_body_n: Vector3<f64>,
     /// Aerodynamic moment about the c.g. in body axes, N·m (6DOF; 0 in 3DOF).
     pub aero_moment_body_nm: Vector3<f64>,
+    /// State transition matrix ∂(r, v)/∂(r₀, v₀), row-major, in phases with variational
+    /// equations.
+    pub stm: Option<[f64; 36]>,
 }
 
 impl Sample {
@@ -99,6 +102,7 @@ impl Sample {
             v_air_body_m_s: Vector3::zeros(),
             aero_force_body_n: Vector3::zeros(),
             aero_moment_body_nm: Vector3::zeros(),
+            stm: None,
         }
     }
 

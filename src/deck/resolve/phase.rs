@@ -51,6 +51,7 @@ pub(super) fn default_phase(vehicle: usize, engines: usize, body: &CentralBody) 
         steering_text: "launch_vertical".into(),
         guidance: None,
         six_dof: false,
+        variational: false,
         attitude_init: None,
         ablation: false,
     }
@@ -154,6 +155,20 @@ pub(super) fn resolve_phases(
 
 /// A 6DOF phase needs its vehicle's rigid-body data and a first-order integrator.
 pub(super) fn check_six_dof(cx: &Ctx, phases: &[Phase], vehicles: &[Vehicle]) -> Result<(), DeckError> {
+    for ph in phases.iter().filter(|p| p.variational) {
+        let key = ph.id.to_string();
+        if ph.six_dof {
+            return Err(
+                cx.invalid(&["phase", &key, "variational"], "variational equations are for 3DOF phases (dof = 3)")
+            );
+        }
+        if ph.method == Method::GaussJackson8 {
+            return Err(cx.invalid(
+                &["phase", &key, "integrator"],
+                "gauss_jackson8 cannot carry the variational equations; use a first-order method (rkf78, dopri5, …)",
+            ));
+        }
+    }
     for ph in phases.iter().filter(|p| p.six_dof) {
         let key = ph.id.to_string();
         let v = &vehicles[ph.vehicle];
@@ -183,6 +198,9 @@ pub(super) fn supersede(
 ) -> Result<(), DeckError> {
     let path = |k: &'static str| ["phase", key, k];
     let positive = |k: &'static str, v: f64| cx.check(&path(k), v, |x| x > 0.0, "must be positive");
+    if let Some(v) = p.variational {
+        ph.variational = v;
+    }
     if let Some(d) = p.dof {
         ph.six_dof = match d {
             3 => false,

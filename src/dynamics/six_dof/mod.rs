@@ -24,6 +24,7 @@ pub mod config;
 
 use super::point_mass::Eval;
 use super::rigid_body::{angular_acceleration, quat_derivative, InertiaError, MassProperties};
+use super::variational::{gravity_gradient, stm_derivative, STM_LEN};
 use super::PointMass3Dof;
 use crate::integrate::OdeSystem;
 use crate::vars::{Derived, Sample, Var};
@@ -79,6 +80,8 @@ pub struct Flight<'a> {
     pub tr: PointMass3Dof<'a>,
     /// Rotational model; `Some` in a 6DOF phase.
     pub rigid: Option<RigidBody<'a>>,
+    /// Length of the base state when the variational equations follow it (`None`: off).
+    pub variational_base: Option<usize>,
 }
 
 /// The attitude of a 6DOF state vector (normalised), body → integration frame.
@@ -104,9 +107,12 @@ pub fn state_rates(y: &[f64]) -> Vector3<f64> {
 }
 
 impl<'a> Flight<'a> {
-    /// Dimension of the state vector: [`DIM_6DOF`] in 6DOF, else that of the translational model.
+    /// Dimension of the state vector: [`DIM_6DOF`] in 6DOF, else that of the translational model
+    /// (plus the STM with the variational equations).
     pub fn dim(&self) -> usize {
-        if self.rigid.is_some() {
+        if let Some(nb) = self.variational_base {
+            nb + STM_LEN
+        } else if self.rigid.is_some() {
             DIM_6DOF
         } else {
             self.tr.dim()
@@ -115,6 +121,13 @@ impl<'a> Flight<'a> {
 
     /// The sample (state plus model outputs) at `t_s` for state `y`.
     pub fn sample(&mut self, t_s: f64, t_phase_start_s: f64, y: &[f64]) -> Sample {
+        if let Some(nb) = self.variational_base {
+            let mut s = self.tr.sample(t_s, t_phase_start_s, &y[..nb]);
+            let mut phi = [0.0; STM_LEN];
+            phi.copy_from_slice(&y[nb..nb + STM_LEN]);
+            s.stm = Some(phi);
+            return s;
+        }
         if self.rigid.is_none() {
             return self.tr.sample(t_s, t_phase_start_s, y);
         }
@@ -216,6 +229,12 @@ impl<'a> Flight<'a> {
 impl OdeSystem for Flight<'_> {
     #[inline]
     fn rhs(&mut self, t: f64, y: &[f64], dydt: &mut [f64]) {
+        if let Some(nb) = self.variational_base {
+            self.tr.rhs(t, &y[..nb], &mut dydt[..nb]);
+            let g = gravity_gradient(&self.tr, t, &Vector3::new(y[0], y[1], y[2]));
+            stm_derivative(&g, &y[nb..nb + STM_LEN], &mut dydt[nb..nb + STM_LEN]);
+            return;
+        }
         let Some(rb) = &self.rigid else {
             self.tr.rhs(t, y, dydt);
             return;
