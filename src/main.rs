@@ -36,6 +36,11 @@ enum Command {
     Info(cli::bag::InfoArgs),
     /// Compare two recordings per vehicle and variable; --tol makes it a pass/fail check.
     Diff(cli::bag::DiffArgs),
+    /// Re-fly a recording's deck with its recorded guidance commands and compare bit for bit
+    /// (--ros: against a live guidance node, reporting the differences).
+    Rerun(cli::rerun::RerunArgs),
+    /// Publish a recording on ROS 2 with its recorded timing (scaled by --rate), /clock included.
+    Replay(cli::replay::ReplayArgs),
 }
 
 fn main() {
@@ -47,6 +52,8 @@ fn main() {
         Command::Env(args) => cli::env::main(args),
         Command::Info(args) => cli::bag::info(args),
         Command::Diff(args) => cli::bag::diff(args),
+        Command::Rerun(args) => cli::rerun::main(args),
+        Command::Replay(args) => cli::replay::main(args),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");

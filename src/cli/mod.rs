@@ -2,4 +2,6 @@
 
 pub mod bag;
 pub mod env;
+pub mod replay;
+pub mod rerun;
 pub mod run;

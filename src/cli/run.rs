@@ -122,8 +122,8 @@ fn install_stop_handler() -> Result<Arc<AtomicBool>> {
     Ok(flag)
 }
 
-/// What the recording says about this run.
-fn recording_info(deck: &Path, deck_text: &str, mission: &Mission, overrides: &[String]) -> RecordingInfo {
+/// What the recording says about this run (also used by `mats rerun`).
+pub(crate) fn recording_info(deck: &Path, deck_text: &str, mission: &Mission, overrides: &[String]) -> RecordingInfo {
     let mut extra = BTreeMap::new();
     extra.insert("mission".to_string(), mission.name.clone());
     extra.insert("frame".to_string(), mission.frame.name().to_string());

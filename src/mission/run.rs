@@ -106,6 +106,12 @@ pub trait Sink {
     fn guidance(&mut self, _query: &GuidanceQuery, _applied: Option<&Command>) -> std::io::Result<()> {
         Ok(())
     }
+    /// The answer a guidance link returned for `query`, exactly as received (before
+    /// validation: it may yet be rejected); called before [`guidance`](Self::guidance) for the
+    /// same query. The recorder keeps it so that `mats rerun` can feed the same bytes back.
+    fn guidance_answer(&mut self, _query: &GuidanceQuery, _answer: &Command) -> std::io::Result<()> {
+        Ok(())
+    }
     /// Whether the run should stop now (Ctrl-C, a lost recorder); checked after every step.
     fn cancelled(&self) -> bool {
         false
@@ -747,6 +753,9 @@ fn interrupt(
         sensed_accel_body_m_s2: d.s.sensed_accel_body_m_s2,
     };
     let answer = env.link.borrow_mut().exchange(&query, g.timeout_s)?;
+    if let LinkAnswer::Command(c) = &answer {
+        sink.guidance_answer(&query, c)?;
+    }
     let event =
         |sink: &mut dyn Sink, summary: &mut RunSummary, kind: PhaseEventKind, detail: String| -> Result<(), RunError> {
             let ev = PhaseEventRecord {

@@ -40,6 +40,22 @@ impl Sink for FanOut<'_> {
         self.sinks.iter_mut().try_for_each(|s| s.event(e))
     }
 
+    fn guidance(
+        &mut self,
+        query: &crate::cosim::GuidanceQuery,
+        applied: Option<&crate::cosim::Command>,
+    ) -> std::io::Result<()> {
+        self.sinks.iter_mut().try_for_each(|s| s.guidance(query, applied))
+    }
+
+    fn guidance_answer(
+        &mut self,
+        query: &crate::cosim::GuidanceQuery,
+        answer: &crate::cosim::Command,
+    ) -> std::io::Result<()> {
+        self.sinks.iter_mut().try_for_each(|s| s.guidance_answer(query, answer))
+    }
+
     fn cancelled(&self) -> bool {
         self.sinks.iter().any(|s| s.cancelled())
     }

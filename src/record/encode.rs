@@ -17,6 +17,8 @@ use crate::interface::rosgraph_msgs::Clock;
 use crate::interface::std_msgs::Header;
 use crate::interface::tf2_msgs::TFMessage;
 use crate::interface::RosMessage;
+use super::guidance::command_to_wire;
+use crate::cosim::Command;
 use crate::mission::{Mission, PhaseEventKind, PhaseEventRecord};
 use nalgebra::Vector3;
 
@@ -30,7 +32,14 @@ struct VehicleTopics {
     query: Option<ChannelId>,
     command: Option<ChannelId>,
     started: bool,
+    /// Engines of the vehicle (the `engine_count` of its queries).
+    engine_count: u32,
+    /// (sequence, log time ns) of the vehicle's recent queries, newest last.
+    queries: Vec<(u64, u64)>,
 }
+
+/// Recent queries per vehicle whose times an answer can still look up.
+const RECENT_QUERIES: usize = 64;
 
 /// A phase end waiting for the vehicle's next event, which tells its `next_phase`.
 struct PendingEnd {
@@ -94,6 +103,10 @@ pub(super) struct Encoder {
     site_written: bool,
     pending: Vec<PendingEnd>,
     last: Option<(usize, u32, u64)>,
+    /// (vehicle name, engine count) of the mission's vehicles.
+    engines: Vec<(String, u32)>,
+    /// (phase id, wire timeout s) of the phases with guidance.
+    timeouts: Vec<(u32, f64)>,
 }
 
 impl Encoder {
@@ -125,6 +138,13 @@ impl Encoder {
             site_written: false,
             pending: Vec::new(),
             last: None,
+            engines: mission.vehicles.iter().map(|v| (v.name.clone(), v.engines.len() as u32)).collect(),
+            timeouts: mission
+                .phases
+                .iter()
+                .filter_map(|p| p.guidance.as_ref().map(|g| (p.id, g.timeout_s)))
+                .map(|(id, t)| (id, if t > 0.0 && t.is_finite() { t } else { 0.0 }))
+                .collect(),
         };
         for v in &mission.vehicles {
             sink.add_vehicle(&v.name);
@@ -160,6 +180,8 @@ impl Encoder {
             query: None,
             command: None,
             started: false,
+            engine_count: self.engines.iter().find(|(n, _)| n == name).map_or(0, |(_, e)| *e),
+            queries: Vec::new(),
         });
         Some(self.vehicles.len() - 1)
     }
@@ -265,6 +287,11 @@ impl Encoder {
         let Some(ns) = self.stamp_ns(c.header.stamp) else {
             return;
         };
+        self.put_command(vi, ns, c);
+    }
+
+    /// Writes `c` on the command topic of vehicle `vi` at log time `ns`.
+    fn put_command(&mut self, vi: usize, ns: u64, c: &GuidanceCommand) {
         let ch = match self.vehicles[vi].command {
             Some(ch) => ch,
             None => {
@@ -277,6 +304,58 @@ impl Encoder {
             }
         };
         self.out.put(ch, ns, c);
+    }
+
+    /// Writes the query of a guidance interrupt: sequence, interrupt kind, the vehicle's engine
+    /// count, the phase's timeout and the state of `sample`, at the sample's sim time.
+    pub(super) fn interrupt(&mut self, vehicle: &str, phase: u32, sequence: u64, kind: u8, sample: &PointSample) {
+        if self.out.error.is_some() {
+            return;
+        }
+        let Some(vi) = self.vehicle_index(vehicle) else {
+            return;
+        };
+        let state = match self.builder.fill(vehicle, phase, sample) {
+            Ok(s) => s.clone(),
+            Err(e) => {
+                self.out.fail(e);
+                return;
+            }
+        };
+        let ns = u64::try_from(state.header.stamp.to_nanos()).expect("sim_time_ns gives non-negative times");
+        let v = &mut self.vehicles[vi];
+        if v.queries.len() == RECENT_QUERIES {
+            v.queries.remove(0);
+        }
+        v.queries.push((sequence, ns));
+        let q = GuidanceQuery {
+            header: state.header.clone(),
+            sequence,
+            interrupt: kind,
+            engine_count: v.engine_count,
+            timeout_s: self.timeouts.iter().find(|(id, _)| *id == phase).map_or(0.0, |(_, t)| *t),
+            state,
+        };
+        self.record_query(&q);
+    }
+
+    /// Writes the answer `c` received at the interrupt of query `at_sequence`: at that query's
+    /// log time, stamped with the time of the query it answers (`c.sequence`; the receiving
+    /// query's when that one is no longer known).
+    pub(super) fn answer(&mut self, vehicle: &str, at_sequence: u64, c: &Command) {
+        if self.out.error.is_some() {
+            return;
+        }
+        let Some(vi) = self.vehicle_index(vehicle) else {
+            return;
+        };
+        let time_of = |seq: u64| self.vehicles[vi].queries.iter().rev().find(|(s, _)| *s == seq).map(|(_, ns)| *ns);
+        let Some(ns) = time_of(at_sequence).or_else(|| self.last.map(|(_, _, ns)| ns)) else {
+            return;
+        };
+        let stamp_ns = time_of(c.sequence).unwrap_or(ns);
+        let msg = command_to_wire(c, stamp(stamp_ns), self.builder.frame_id());
+        self.put_command(vi, ns, &msg);
     }
 
     /// Records, in real-time mode, that the command answering query `command_sequence` was

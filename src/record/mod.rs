@@ -19,12 +19,14 @@
 //! [`RecorderSink`] (in `sink`, with `encode`) is the run loop's sink that turns print points
 //! and phase events into the ROS 2 messages of the contract and records them; `convert` holds
 //! the conversions it shares with the ROS 2 publisher; [`compare`] reads recorded runs back and
-//! compares them (`mats diff`, `mats rerun`). Apart from those, this module does not know what
+//! compares them (`mats diff`, `mats rerun`); `guidance` converts guidance commands to and
+//! from the wire and answers a re-run from a recording ([`RecordedGuidance`]). Apart from those, this module does not know what
 //! the messages mean; it never talks to ROS.
 
 pub mod compare;
 mod convert;
 mod encode;
+mod guidance;
 mod qos;
 mod reader;
 mod sink;
@@ -38,6 +40,7 @@ pub use convert::{
     topic_token, wire_quaternion, Applied, BodyState, PointSample, StateBuilder, CLOCK_QOS, DEFAULT_NAMESPACE,
     EARTH_FRAME, EVENTS_QOS, LAUNCH_SITE_FRAME, TELEMETRY_QOS, TF_QOS, TF_STATIC_QOS,
 };
+pub use guidance::{command_from_wire, command_to_wire, RecordedGuidance};
 pub use qos::{Durability, History, Qos, Reliability};
 pub use reader::{read_info, read_messages, AttachmentInfo, BagInfo, MessageIter, RecordedMessage, TopicInfo};
 pub use sink::{RecorderSink, SinkOptions};

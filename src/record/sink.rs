@@ -18,8 +18,20 @@
 //! | `/tf` | `tf2_msgs/TFMessage` | reliable, volatile, keep last 100 | every print point: `mats_<frame>` → `<vehicle>/base_link` and `mats_<frame>` → `earth` |
 //! | `/tf_static` | `tf2_msgs/TFMessage` | reliable, transient local, keep last 1 | once, at the first print point: `earth` → `launch_site` |
 //! | `<ns>/events` | `mats_msgs/PhaseEvent` | reliable, transient local, keep last 100 | every phase event, plus `RUN_START`/`ERROR` (below) |
-//! | `<ns>/<vehicle>/guidance/query` | `mats_msgs/GuidanceQuery` | reliable, volatile, keep last 10 | [`RecorderSink::record_query`] |
-//! | `<ns>/<vehicle>/guidance/command` | `mats_msgs/GuidanceCommand` | reliable, volatile, keep last 10 | [`RecorderSink::record_command`] |
+//! | `<ns>/<vehicle>/guidance/query` | `mats_msgs/GuidanceQuery` | reliable, volatile, keep last 10 | every guidance interrupt, once ([`Sink::guidance`] / [`Sink::guidance_answer`]), or [`RecorderSink::record_query`] |
+//! | `<ns>/<vehicle>/guidance/command` | `mats_msgs/GuidanceCommand` | reliable, volatile, keep last 10 | every answer a link returned, as received ([`Sink::guidance_answer`]), or [`RecorderSink::record_command`] |
+//!
+//! # Guidance
+//! A query is written at its interrupt's sim time, with the state of the interrupt, the
+//! vehicle's engine count and the phase's timeout (0 = none). An answer is written as the
+//! link returned it (before validation: a rejected answer is recorded too), at the log time of
+//! the query at which it was received, stamped with the time of the query it answers. A
+//! query without an answer timed out; the policy's command is not written (the `TIMEOUT`
+//! event says what applied). When [`Sink::guidance`] reports a command applied at another
+//! interrupt than the one it answers (real-time mode), an `INTERRUPT` event "guidance command
+//! M applied at interrupt N" records where ([`RecorderSink::record_applied`]); a command that
+//! was applied but never reported as received is written then, at interrupt N.
+//! [`super::RecordedGuidance`] reads all of this back for `mats rerun`.
 //!
 //! `<vehicle>` in a topic is the deck name with every character other than a letter, digit or
 //! `_` replaced by `_` (and `_` put before a leading digit), as ROS 2 names require; the
@@ -49,9 +61,11 @@
 use super::convert::{PointSample, DEFAULT_NAMESPACE};
 use super::encode::Encoder;
 use super::{RecordError, Recorder, RecordingStats};
+use crate::cosim::Command;
 use crate::interface::mats_msgs::{GuidanceCommand, GuidanceQuery};
 use crate::mission::run::PrintPoint;
 use crate::mission::{Mission, PhaseEventRecord, Sink};
+use std::collections::HashSet;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{self, Receiver, SyncSender, TryRecvError};
@@ -87,6 +101,8 @@ enum Item {
     NewVehicle(String),
     Event(PhaseEventRecord),
     Query(Box<GuidanceQuery>),
+    Interrupt { vehicle: usize, phase: u32, sequence: u64, kind: u8, sample: PointSample },
+    Answer { vehicle: usize, at_sequence: u64, command: Box<Command> },
     Command(String, Box<GuidanceCommand>),
     Applied { vehicle: String, phase: u32, t_s: f64, command_sequence: u64, interrupt_sequence: u64 },
     Error(String),
@@ -104,6 +120,10 @@ pub struct RecorderSink {
     path: PathBuf,
     vehicles: Vec<String>,
     current: usize,
+    /// The last (vehicle, query sequence) written, so a query is written once.
+    last_query: Option<(usize, u64)>,
+    /// (vehicle, command sequence) of every answer written.
+    answered: HashSet<(usize, u64)>,
 }
 
 impl RecorderSink {
@@ -127,6 +147,8 @@ impl RecorderSink {
             path,
             vehicles: mission.vehicles.iter().map(|v| v.name.clone()).collect(),
             current: 0,
+            last_query: None,
+            answered: HashSet::new(),
         })
     }
 
@@ -231,8 +253,44 @@ impl Sink for RecorderSink {
         Ok(())
     }
 
+    fn guidance(&mut self, query: &crate::cosim::GuidanceQuery, applied: Option<&Command>) -> std::io::Result<()> {
+        let vehicle = self.write_interrupt(query);
+        if let Some(c) = applied.filter(|c| c.sequence != query.sequence) {
+            if self.answered.insert((vehicle, c.sequence)) {
+                let command = Box::new(c.clone());
+                self.send(Item::Answer { vehicle, at_sequence: query.sequence, command });
+            }
+            self.record_applied(query.vehicle, query.phase, query.state.s.t_s, c.sequence, query.sequence);
+        }
+        Ok(())
+    }
+
+    fn guidance_answer(&mut self, query: &crate::cosim::GuidanceQuery, answer: &Command) -> std::io::Result<()> {
+        let vehicle = self.write_interrupt(query);
+        self.answered.insert((vehicle, answer.sequence));
+        self.send(Item::Answer { vehicle, at_sequence: query.sequence, command: Box::new(answer.clone()) });
+        Ok(())
+    }
+
     fn cancelled(&self) -> bool {
         self.failed.load(Ordering::Relaxed)
+    }
+}
+
+impl RecorderSink {
+    /// Queues the query of an interrupt unless it was queued already; returns the vehicle index.
+    fn write_interrupt(&mut self, q: &crate::cosim::GuidanceQuery) -> usize {
+        let vehicle = self.vehicle_index(q.vehicle);
+        if self.last_query != Some((vehicle, q.sequence)) {
+            self.last_query = Some((vehicle, q.sequence));
+            let mut sample = PointSample::of(q.state);
+            sample.body.attitude = q.attitude;
+            sample.body.body_rates_rad_s = q.body_rates_rad_s;
+            sample.body.sensed_accel_body_m_s2 = q.sensed_accel_body_m_s2;
+            let (phase, sequence, kind) = (q.phase, q.sequence, q.kind.code());
+            self.send(Item::Interrupt { vehicle, phase, sequence, kind, sample });
+        }
+        vehicle
     }
 }
 
@@ -262,6 +320,10 @@ fn encode_loop(mut enc: Encoder, rx: Receiver<Item>, failed: Arc<AtomicBool>) ->
             Item::NewVehicle(name) => names.push(name),
             Item::Event(e) => enc.event(&e),
             Item::Query(q) => enc.record_query(&q),
+            Item::Interrupt { vehicle, phase, sequence, kind, sample } => {
+                enc.interrupt(&names[vehicle], phase, sequence, kind, &sample)
+            }
+            Item::Answer { vehicle, at_sequence, command } => enc.answer(&names[vehicle], at_sequence, &command),
             Item::Command(v, c) => enc.record_command(&v, &c),
             Item::Applied { vehicle, phase, t_s, command_sequence, interrupt_sequence } => {
                 enc.record_applied(&vehicle, phase, t_s, command_sequence, interrupt_sequence)

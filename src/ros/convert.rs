@@ -3,9 +3,9 @@
 //! [`Command::validate`]).
 
 use super::{time_from_s, RosError};
-use crate::cosim::{AttitudeCommand, Command, GuidanceQuery, PhaseRequest};
+use crate::cosim::{Command, GuidanceQuery};
 use crate::interface::geometry_msgs::Quaternion;
-use crate::interface::mats_msgs::{self, AttitudeMode, GuidanceCommand, VehicleState};
+use crate::interface::mats_msgs::{self, GuidanceCommand, VehicleState};
 use crate::interface::InterfaceError;
 use crate::vars::Derived;
 use nalgebra::{UnitQuaternion, Vector3};
@@ -104,21 +104,8 @@ pub fn fill_query(
     Ok(())
 }
 
-/// Decodes a wire command into the engine's [`Command`]. Fails only on an `attitude_mode` or
-/// `phase_request` that is not one of the constants; numbers are passed as they are (a NaN or
-/// a non-unit quaternion is for [`Command::validate`] to refuse).
+/// Decodes a wire command into the engine's [`Command`] (the recorder's decoding, one place):
+/// see [`crate::record::command_from_wire`].
 pub fn command_from_wire(c: GuidanceCommand) -> Result<Command, InterfaceError> {
-    let attitude = match AttitudeMode::try_from(c.attitude_mode)? {
-        AttitudeMode::Quaternion => {
-            Command::from_raw_quaternion(c.attitude.w, c.attitude.x, c.attitude.y, c.attitude.z)
-        }
-        AttitudeMode::BodyRates => AttitudeCommand::BodyRates(Vector3::from(c.body_rates_rad_s)),
-        AttitudeMode::None => AttitudeCommand::Hold,
-    };
-    let phase_request = match mats_msgs::PhaseRequest::try_from(c.phase_request)? {
-        mats_msgs::PhaseRequest::EndPhase => PhaseRequest::EndPhase,
-        mats_msgs::PhaseRequest::Jump => PhaseRequest::Jump(c.jump_to_phase),
-        mats_msgs::PhaseRequest::None => PhaseRequest::None,
-    };
-    Ok(Command { sequence: c.sequence, attitude, throttle: c.throttle, engine_on: c.engine_on, phase_request })
+    crate::record::command_from_wire(c)
 }

@@ -63,7 +63,7 @@ pub use link::{EpochLabel, LinkStats, RosGuidanceLink};
 pub use message::{dds_type_name, RawCdr};
 pub use node::{dds_context, RosNode};
 pub use qos::{clock_qos, command_qos, events_qos, query_qos, telemetry_qos, tf_qos, tf_static_qos};
-pub use replay::{replay, ReplayMessage, ReplayOptions, ReplayStats};
+pub use replay::{replay, replay_passes, ReplayMessage, ReplayOptions, ReplaySchedule, ReplayStats};
 pub use sink::{RosSink, VehicleLinks};
 pub use tf::{enu_rotation, odometry_from_state, EARTH_FRAME, LOCAL_FRAME};
 

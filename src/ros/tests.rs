@@ -517,7 +517,7 @@ fn dds_replay_republishes_the_recorded_bytes_with_their_timing() {
         }))
         .collect();
     let topics = [("/mats/replayed/state".to_owned(), "mats_msgs/msg/VehicleState".to_owned())];
-    let opts = ReplayOptions { rate: 2.0, discovery_wait_s: 1.0, stop: None };
+    let opts = ReplayOptions { rate: 2.0, discovery_wait_s: 1.0, ..ReplayOptions::default() };
     let t0 = Instant::now();
     let stats = replay(&mut node, &topics, messages, &opts).unwrap();
     let played_s = t0.elapsed().as_secs_f64() - opts.discovery_wait_s;

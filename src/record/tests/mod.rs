@@ -4,6 +4,7 @@
 
 mod compare;
 mod failures;
+mod guidance;
 mod round_trip;
 mod sample;
 mod sink;

@@ -27,13 +27,13 @@ impl Sink for Capture {
     }
 }
 
-fn mission(deck: &str, overrides: &[&str]) -> Mission {
+pub(super) fn mission(deck: &str, overrides: &[&str]) -> Mission {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("launch_configs").join(deck);
     let overrides: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
     crate::deck::load_file(&path, &overrides).expect("deck loads")
 }
 
-fn run_info(m: &Mission) -> RecordingInfo {
+pub(super) fn run_info(m: &Mission) -> RecordingInfo {
     RecordingInfo {
         deck_name: "deck.toml".to_string(),
         deck_text: m.deck_text.clone(),
@@ -60,11 +60,11 @@ fn record(m: &Mission, path: &Path) -> (Capture, RecordingStats) {
     (cap, stats)
 }
 
-fn messages(path: &Path) -> Vec<RecordedMessage> {
+pub(super) fn messages(path: &Path) -> Vec<RecordedMessage> {
     read_messages(path).expect("opens").map(|m| m.expect("complete")).collect()
 }
 
-fn of<T: RosMessage>(msgs: &[RecordedMessage], topic: &str) -> Vec<(u64, T)> {
+pub(super) fn of<T: RosMessage>(msgs: &[RecordedMessage], topic: &str) -> Vec<(u64, T)> {
     msgs.iter().filter(|m| &*m.topic == topic).map(|m| (m.log_time_ns, decode_cdr(&m.data).expect("decodes"))).collect()
 }
 
