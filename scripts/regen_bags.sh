@@ -34,3 +34,7 @@ record reentry_jettison launch_configs/reentry_jettison.toml \
     --set phase.10.print_interval_s=120 --set phase.30.print_interval_s=30
 # 21 phases from a repeat series, Greenwich frame, a 1968 TT epoch.
 record orbit_apsides launch_configs/orbit_apsides.toml --set phase.10.print_interval_s=3600
+# A lockstep-guided ascent: guidance interrupts at the phase start and every 5 s answered by
+# the deck's [[command]] entries; `mats rerun bags/guided_ascent.mcap` reproduces it exactly.
+record guided_ascent launch_configs/guided_ascent.toml \
+    --set phase.10.print_interval_s=5 --set phase.20.print_interval_s=20

@@ -130,10 +130,19 @@ pub fn main(args: RerunArgs) -> Result<()> {
     }
     if let Some(d) = first_divergence(&old.states, &new.states) {
         println!("first divergence: {d}");
-        bail!("the re-run of {} diverges from the recording at t = {} s (vehicle `{}`)", bag.display(), d.t_s, d.vehicle);
+        bail!(
+            "the re-run of {} diverges from the recording at t = {} s (vehicle `{}`)",
+            bag.display(),
+            d.t_s,
+            d.vehicle
+        );
     }
     if let Some(i) = commands.0.iter().zip(&commands.1).position(|(a, b)| a != b) {
-        println!("guidance command {} of the recording differs from the re-run's (recorded at {} ns)", i + 1, commands.0[i].0);
+        println!(
+            "guidance command {} of the recording differs from the re-run's (recorded at {} ns)",
+            i + 1,
+            commands.0[i].0
+        );
         bail!("the re-run of {} answers guidance differently", bag.display());
     }
     if commands.0.len() != commands.1.len() {

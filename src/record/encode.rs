@@ -6,9 +6,11 @@ use super::convert::{
     sim_time_ns, stamp, topic_token, wire_quaternion, xyz, PointSample, StateBuilder, CLOCK_QOS, EARTH_FRAME,
     EVENTS_QOS, LAUNCH_SITE_FRAME, TELEMETRY_QOS, TF_QOS, TF_STATIC_QOS,
 };
+use super::guidance::command_to_wire;
 use super::sink::SinkOptions;
 use super::{ChannelId, Qos, RecordError, Recorder, RecordingStats};
 use crate::body::UniformRotation;
+use crate::cosim::Command;
 use crate::interface::builtin_interfaces::Time;
 use crate::interface::geometry_msgs::TransformStamped;
 use crate::interface::mats_msgs::{GuidanceCommand, GuidanceQuery, PhaseEvent, VehicleState};
@@ -17,8 +19,6 @@ use crate::interface::rosgraph_msgs::Clock;
 use crate::interface::std_msgs::Header;
 use crate::interface::tf2_msgs::TFMessage;
 use crate::interface::RosMessage;
-use super::guidance::command_to_wire;
-use crate::cosim::Command;
 use crate::mission::{Mission, PhaseEventKind, PhaseEventRecord};
 use nalgebra::Vector3;
 

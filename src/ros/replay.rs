@@ -276,8 +276,8 @@ mod tests {
         let p = plan(&opts);
         assert_eq!(p, vec![("/clock", 0.0), ("/clock", 5.0), ("/mats/b/state", 5.0), ("/clock", 15.0)]);
         // Without a start the origin is the first selected message; a second pass starts at 0 again.
-        let mut s = ReplaySchedule::new(&ReplayOptions { topics: vec!["/mats/b/state".into()], ..Default::default() })
-            .unwrap();
+        let mut s =
+            ReplaySchedule::new(&ReplayOptions { topics: vec!["/mats/b/state".into()], ..Default::default() }).unwrap();
         assert_eq!(s.offset("/mats/b/state", 10 * S), Some(Duration::ZERO));
         assert_eq!(s.offset("/mats/b/state", 12 * S), Some(Duration::from_secs(2)));
         s.restart();

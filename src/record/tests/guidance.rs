@@ -96,7 +96,8 @@ fn late_command_records_where_it_was_applied() {
     assert_eq!((*t, c.sequence, c.header.stamp.to_nanos()), (2 * NS, 1, NS as i64), "received at 2 s, answers 1 s");
     assert_eq!(command_from_wire(c.clone()).unwrap(), c1);
     let events: Vec<(u64, PhaseEvent)> = of(&msgs, "/mats/events");
-    let applied: Vec<(u64, Applied)> = events.iter().filter_map(|(t, e)| applied_from_event(e).map(|a| (*t, a))).collect();
+    let applied: Vec<(u64, Applied)> =
+        events.iter().filter_map(|(t, e)| applied_from_event(e).map(|a| (*t, a))).collect();
     assert_eq!(applied, [(3 * NS, Applied { command_sequence: 1, interrupt_sequence: 3 })]);
     let mut link = RecordedGuidance::from_recording(&path).unwrap();
     assert_eq!(link.exchange(&query(1, &d1), 1.0).unwrap(), LinkAnswer::Timeout);
