@@ -250,3 +250,34 @@ fn kill_9_leaves_completed_chunks_readable() {
     assert!(stamps.windows(2).all(|w| w[1] - w[0] == 10_000_000), "every 10 ms, no gap");
     assert!(run.events.iter().any(|e| e.kind == PhaseEvent::PHASE_START));
 }
+
+/// A run that stops on an engine error mid-run (a jettison larger than the mass, at the start
+/// of phase 20) still leaves a finalized recording: every state the run loop printed (the
+/// rows of trajectory.csv) is in it, then an ERROR event with the error's text.
+#[test]
+fn error_mid_run_finalizes_the_recording() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = mats(&[
+        "run",
+        deck("reentry_jettison.toml").to_str().unwrap(),
+        "--out",
+        dir.path().to_str().unwrap(),
+        "--quiet",
+        "--set",
+        "phase.20.jettison_kg=9500",
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    let err = text(&o.stderr);
+    assert!(err.contains("jettison of 9500 kg exceeds the mass 9000 kg"), "{err}");
+    let bag = dir.path().join("run.mcap");
+    let info = read_info(&bag).unwrap();
+    assert!(info.finalized && info.stopped_early.is_none());
+    let run = read_run(&bag).unwrap();
+    let csv = std::fs::read_to_string(dir.path().join("trajectory.csv")).unwrap();
+    assert!(run.states.len() > 1);
+    assert_eq!(run.states.len(), csv.lines().count() - 1, "states vs csv rows");
+    let last = run.events.last().expect("events");
+    assert_eq!(last.kind, PhaseEvent::ERROR);
+    assert!(last.detail.contains("exceeds the mass"), "{}", last.detail);
+    assert!(run.events.iter().any(|e| e.kind == PhaseEvent::PHASE_END && e.phase == 10));
+}
