@@ -125,7 +125,8 @@ impl RecordedGuidance {
         let mut answers = HashMap::with_capacity(n);
         for (token, c) in commands {
             let at = moved.get(&(token.clone(), c.sequence)).copied().unwrap_or(c.sequence);
-            answers.insert((token, at), c);
+            // The first answer applied at an interrupt is the one the engine used.
+            answers.entry((token, at)).or_insert(c);
         }
         RecordedGuidance { answers, commands: n, served: 0 }
     }

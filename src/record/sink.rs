@@ -3,11 +3,14 @@
 //!
 //! # Threads
 //! The run loop's thread only copies the numbers of each print point ([`PointSample`], a few
-//! hundred bytes, no allocation) into a bounded queue; an encoding thread builds and encodes the
-//! messages (`encode`) and hands them to the [`Recorder`]'s writer thread. The queue blocks the
-//! run when full (nothing is dropped). While items flow, the encoding thread polls the queue
-//! every millisecond instead of being woken per item, so a print point costs the run loop one
-//! queue push.
+//! hundred bytes, no allocation) into a batch of up to 64 items; full batches (and any batch
+//! holding an event or guidance traffic, or older than 20 ms) go through a bounded queue to an
+//! encoding thread, which builds and encodes the messages (`encode`), hands them to the
+//! [`Recorder`]'s writer thread and returns the emptied batch for reuse. The queue blocks the
+//! run when full (nothing is dropped). While batches flow, the encoding thread polls the queue
+//! every millisecond instead of being woken per batch. A print point thus costs the run loop a
+//! copy into memory it owns; the queue's shared counters (whose cache lines bounce between the
+//! two cores) are touched once per batch, not per point.
 //!
 //! # Topics (the ROS 2 contract; QoS as the `ros` module offers them)
 //! | topic | type | QoS | written |
@@ -73,9 +76,15 @@ use std::sync::Arc;
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
-/// Items the queue to the encoding thread holds before the run loop waits (about 300 kB, so
+/// Items the queue to the encoding thread holds (in batches) before the run loop waits (about 300 kB, so
 /// the slots stay in cache; 1024 print points are several poll intervals of the fastest run).
 const QUEUE_CAPACITY: usize = 1024;
+/// Items per batch handed to the encoding thread.
+const BATCH: usize = 64;
+/// Batches the queue holds.
+const QUEUE_BATCHES: usize = QUEUE_CAPACITY / BATCH;
+/// Longest a print point waits in an unsent batch, wall clock (checked every 8 points).
+const BATCH_AGE: Duration = Duration::from_millis(20);
 /// How often the encoding thread looks at its queue while items flow.
 const POLL_INTERVAL: Duration = Duration::from_millis(1);
 /// How long after the last item the encoding thread keeps polling before it blocks.
@@ -114,7 +123,11 @@ enum Item {
 /// the error is returned by [`finish`](Self::finish), which must be called on every path (it
 /// writes the pending phase end and the file's summary).
 pub struct RecorderSink {
-    tx: Option<SyncSender<Item>>,
+    tx: Option<SyncSender<Vec<Item>>>,
+    /// Emptied batches coming back from the encoding thread.
+    spare: Receiver<Vec<Item>>,
+    batch: Vec<Item>,
+    batch_started: Instant,
     worker: Option<JoinHandle<Result<RecordingStats, RecordError>>>,
     failed: Arc<AtomicBool>,
     path: PathBuf,
@@ -133,15 +146,19 @@ impl RecorderSink {
     pub fn new(recorder: Recorder, mission: &Mission, options: &SinkOptions) -> Result<Self, RecordError> {
         let path = recorder.path().to_path_buf();
         let encoder = Encoder::new(recorder, mission, options)?;
-        let (tx, rx) = mpsc::sync_channel(QUEUE_CAPACITY);
+        let (tx, rx) = mpsc::sync_channel(QUEUE_BATCHES);
+        let (spare_tx, spare) = mpsc::sync_channel(QUEUE_BATCHES + 2);
         let failed = Arc::new(AtomicBool::new(false));
         let flag = Arc::clone(&failed);
         let worker = std::thread::Builder::new()
             .name("mats-record-encode".to_string())
-            .spawn(move || encode_loop(encoder, rx, flag))
+            .spawn(move || encode_loop(encoder, rx, spare_tx, flag))
             .map_err(|source| RecordError::Create { path: path.clone(), source })?;
         Ok(Self {
             tx: Some(tx),
+            spare,
+            batch: Vec::with_capacity(BATCH),
+            batch_started: Instant::now(),
             worker: Some(worker),
             failed,
             path,
@@ -152,9 +169,34 @@ impl RecorderSink {
         })
     }
 
+    /// Queues a print point: into the batch, sent when full or old.
+    fn send_point(&mut self, item: Item) {
+        if self.batch.is_empty() {
+            self.batch_started = Instant::now();
+        }
+        self.batch.push(item);
+        let n = self.batch.len();
+        if n >= BATCH || (n % 8 == 0 && self.batch_started.elapsed() >= BATCH_AGE) {
+            self.flush_batch();
+        }
+    }
+
+    /// Queues an item and sends the batch at once (events and guidance are rare and may be
+    /// followed by a long wait for a guidance node).
     fn send(&mut self, item: Item) {
+        self.batch.push(item);
+        self.flush_batch();
+    }
+
+    /// Hands the batch to the encoding thread, taking a returned one (or a new one) in its place.
+    fn flush_batch(&mut self) {
+        if self.batch.is_empty() {
+            return;
+        }
+        let next = self.spare.try_recv().unwrap_or_else(|_| Vec::with_capacity(BATCH));
+        let full = std::mem::replace(&mut self.batch, next);
         if let Some(tx) = &self.tx {
-            if tx.send(item).is_err() {
+            if tx.send(full).is_err() {
                 // The encoding thread is gone (it panicked); finish reports it.
                 self.failed.store(true, Ordering::Relaxed);
             }
@@ -219,6 +261,7 @@ impl RecorderSink {
     }
 
     fn finish_inner(&mut self) -> Result<RecordingStats, RecordError> {
+        self.flush_batch();
         drop(self.tx.take());
         match self.worker.take().map(JoinHandle::join) {
             Some(Ok(result)) => result,
@@ -243,7 +286,7 @@ impl Drop for RecorderSink {
 impl Sink for RecorderSink {
     fn print_point(&mut self, p: &PrintPoint) -> std::io::Result<()> {
         let vehicle = self.vehicle_index(p.vehicle);
-        self.send(Item::Point { vehicle, phase: p.phase, sample: PointSample::of(p.d) });
+        self.send_point(Item::Point { vehicle, phase: p.phase, sample: PointSample::of(p.d) });
         Ok(())
     }
 
@@ -294,13 +337,19 @@ impl RecorderSink {
     }
 }
 
-/// The encoding thread: hands every item to `enc` until the queue closes, then finishes.
-fn encode_loop(mut enc: Encoder, rx: Receiver<Item>, failed: Arc<AtomicBool>) -> Result<RecordingStats, RecordError> {
+/// The encoding thread: hands every item of every batch to `enc` until the queue closes,
+/// returns the emptied batches through `spare`, then finishes.
+fn encode_loop(
+    mut enc: Encoder,
+    rx: Receiver<Vec<Item>>,
+    spare: SyncSender<Vec<Item>>,
+    failed: Arc<AtomicBool>,
+) -> Result<RecordingStats, RecordError> {
     let mut names: Vec<String> = enc.vehicle_names();
     let mut idle_since: Option<Instant> = None;
     loop {
-        let item = match rx.try_recv() {
-            Ok(item) => item,
+        let mut batch = match rx.try_recv() {
+            Ok(batch) => batch,
             Err(TryRecvError::Disconnected) => break,
             Err(TryRecvError::Empty) => {
                 let since = *idle_since.get_or_insert_with(Instant::now);
@@ -309,27 +358,31 @@ fn encode_loop(mut enc: Encoder, rx: Receiver<Item>, failed: Arc<AtomicBool>) ->
                     continue;
                 }
                 match rx.recv() {
-                    Ok(item) => item,
+                    Ok(batch) => batch,
                     Err(_) => break,
                 }
             }
         };
         idle_since = None;
-        match item {
-            Item::Point { vehicle, phase, sample } => enc.point(&names[vehicle], phase, &sample),
-            Item::NewVehicle(name) => names.push(name),
-            Item::Event(e) => enc.event(&e),
-            Item::Query(q) => enc.record_query(&q),
-            Item::Interrupt { vehicle, phase, sequence, kind, sample } => {
-                enc.interrupt(&names[vehicle], phase, sequence, kind, &sample)
+        for item in batch.drain(..) {
+            match item {
+                Item::Point { vehicle, phase, sample } => enc.point(&names[vehicle], phase, &sample),
+                Item::NewVehicle(name) => names.push(name),
+                Item::Event(e) => enc.event(&e),
+                Item::Query(q) => enc.record_query(&q),
+                Item::Interrupt { vehicle, phase, sequence, kind, sample } => {
+                    enc.interrupt(&names[vehicle], phase, sequence, kind, &sample)
+                }
+                Item::Answer { vehicle, at_sequence, command } => enc.answer(&names[vehicle], at_sequence, &command),
+                Item::Command(v, c) => enc.record_command(&v, &c),
+                Item::Applied { vehicle, phase, t_s, command_sequence, interrupt_sequence } => {
+                    enc.record_applied(&vehicle, phase, t_s, command_sequence, interrupt_sequence)
+                }
+                Item::Error(message) => enc.record_error(&message),
             }
-            Item::Answer { vehicle, at_sequence, command } => enc.answer(&names[vehicle], at_sequence, &command),
-            Item::Command(v, c) => enc.record_command(&v, &c),
-            Item::Applied { vehicle, phase, t_s, command_sequence, interrupt_sequence } => {
-                enc.record_applied(&vehicle, phase, t_s, command_sequence, interrupt_sequence)
-            }
-            Item::Error(message) => enc.record_error(&message),
         }
+        // The run loop may have stopped taking batches back; then this one is just dropped.
+        let _ = spare.try_send(batch);
         if enc.error().is_some() {
             failed.store(true, Ordering::Relaxed);
         }

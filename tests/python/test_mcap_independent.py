@@ -438,3 +438,27 @@ def test_val_run_geodetic_and_ned_velocity_independent(bag):
     up = _qmat(site.transform.rotation)[:, 2]
     normal = np.array([math.cos(lat) * math.cos(lon), math.cos(lat) * math.sin(lon), math.sin(lat)])
     assert np.allclose(up, normal, atol=1e-12), (up, normal)
+
+
+def test_guidance_queries_answered_once_with_the_printed_state(bag):
+    """Every recorded guidance query has exactly one command with its sequence number, logged
+    at the query's time; sequences increase; the query's state is a recorded state of the same
+    instant (the print point at the interrupt)."""
+    topics = _run_only(bag)
+    queries = sorted(t for t in topics if t.endswith("/guidance/query"))
+    if not queries:
+        pytest.skip("no guidance in this run")
+    for qt in queries:
+        prefix = qt[: -len("/guidance/query")]
+        qs = _by_topic(bag, qt)
+        cs = {c.sequence: (t, c) for t, c in _by_topic(bag, prefix + "/guidance/command")}
+        seqs = [q.sequence for _, q in qs]
+        assert seqs == sorted(set(seqs)) and seqs[0] >= 1, f"{qt}: sequences strictly increasing"
+        states = {}
+        for t, s in _by_topic(bag, prefix + "/state"):
+            states.setdefault(t, []).append(to_plain(s))
+        for t, q in qs:
+            assert q.sequence in cs, f"{qt}: query {q.sequence} unanswered"
+            tc, c = cs[q.sequence]
+            assert tc == t and _stamp_ns(c.header.stamp) == _stamp_ns(q.header.stamp), f"query {q.sequence}"
+            assert to_plain(q.state) in states.get(t, []), f"{qt}: state of query {q.sequence}"
