@@ -162,7 +162,7 @@ mod tests {
 
     #[test]
     fn command_wire_round_trip_is_exact() {
-        let raw = Command::from_raw_quaternion(0.7071067811865476, 0.0, 0.0, 0.7071067811865476);
+        let raw = Command::from_raw_quaternion(0.6, 0.0, 0.0, 0.8);
         let cmds = [
             Command::hold(3),
             Command { attitude: raw, throttle: vec![0.5, 1.0], engine_on: vec![true, false], ..Command::hold(4) },

@@ -176,7 +176,7 @@ impl RecorderSink {
         }
         self.batch.push(item);
         let n = self.batch.len();
-        if n >= BATCH || (n % 8 == 0 && self.batch_started.elapsed() >= BATCH_AGE) {
+        if n >= BATCH || (n.is_multiple_of(8) && self.batch_started.elapsed() >= BATCH_AGE) {
             self.flush_batch();
         }
     }
