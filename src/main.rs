@@ -38,6 +38,11 @@ enum Command {
     Diff(cli::bag::DiffArgs),
     /// Fly the NASA NESC atmospheric check cases 1–8 and compare with the reference envelope.
     Nesc(cli::nesc::NescArgs),
+    /// Re-fly a recording's deck with its recorded guidance commands and compare bit for bit
+    /// (--ros: against a live guidance node, reporting the differences).
+    Rerun(cli::rerun::RerunArgs),
+    /// Publish a recording on ROS 2 with its recorded timing (scaled by --rate), /clock included.
+    Replay(cli::replay::ReplayArgs),
 }
 
 fn main() {
@@ -50,6 +55,8 @@ fn main() {
         Command::Info(args) => cli::bag::info(args),
         Command::Diff(args) => cli::bag::diff(args),
         Command::Nesc(args) => cli::nesc::main(args),
+        Command::Rerun(args) => cli::rerun::main(args),
+        Command::Replay(args) => cli::replay::main(args),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");

@@ -3,4 +3,6 @@
 pub mod bag;
 pub mod env;
 pub mod nesc;
+pub mod replay;
+pub mod rerun;
 pub mod run;

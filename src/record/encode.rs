@@ -7,9 +7,11 @@ use super::convert::{
     LAUNCH_SITE_FRAME, TELEMETRY_QOS, TF_QOS, TF_STATIC_QOS,
 };
 use super::events::EventMapper;
+use super::guidance::command_to_wire;
 use super::sink::SinkOptions;
 use super::{ChannelId, Qos, RecordError, Recorder, RecordingStats};
 use crate::body::UniformRotation;
+use crate::cosim::Command;
 use crate::interface::builtin_interfaces::Time;
 use crate::interface::geometry_msgs::TransformStamped;
 use crate::interface::mats_msgs::{GuidanceCommand, GuidanceQuery, PhaseEvent, VehicleState};
@@ -29,7 +31,14 @@ struct VehicleTopics {
     odom: ChannelId,
     query: Option<ChannelId>,
     command: Option<ChannelId>,
+    /// Engines of the vehicle (the `engine_count` of its queries).
+    engine_count: u32,
+    /// (sequence, log time ns) of the vehicle's recent queries, newest last.
+    queries: Vec<(u64, u64)>,
 }
+
+/// Recent queries per vehicle whose times an answer can still look up.
+const RECENT_QUERIES: usize = 64;
 
 /// The recorder and the first error it met.
 struct Out {
@@ -87,6 +96,10 @@ pub(super) struct Encoder {
     mapper: EventMapper,
     mapped: Vec<PhaseEvent>,
     last: Option<(usize, u32, u64)>,
+    /// (vehicle name, engine count) of the mission's vehicles.
+    engines: Vec<(String, u32)>,
+    /// (phase id, wire timeout s) of the phases with guidance.
+    timeouts: Vec<(u32, f64)>,
 }
 
 impl Encoder {
@@ -119,6 +132,13 @@ impl Encoder {
             mapper: EventMapper::new(mission.frame.name()),
             mapped: Vec::new(),
             last: None,
+            engines: mission.vehicles.iter().map(|v| (v.name.clone(), v.engines.len() as u32)).collect(),
+            timeouts: mission
+                .phases
+                .iter()
+                .filter_map(|p| p.guidance.as_ref().map(|g| (p.id, g.timeout_s)))
+                .map(|(id, t)| (id, if t > 0.0 && t.is_finite() { t } else { 0.0 }))
+                .collect(),
         };
         for v in &mission.vehicles {
             sink.add_vehicle(&v.name);
@@ -153,6 +173,8 @@ impl Encoder {
             odom,
             query: None,
             command: None,
+            engine_count: self.engines.iter().find(|(n, _)| n == name).map_or(0, |(_, e)| *e),
+            queries: Vec::new(),
         });
         Some(self.vehicles.len() - 1)
     }
@@ -255,6 +277,11 @@ impl Encoder {
         let Some(ns) = self.stamp_ns(c.header.stamp) else {
             return;
         };
+        self.put_command(vi, ns, c);
+    }
+
+    /// Writes `c` on the command topic of vehicle `vi` at log time `ns`.
+    fn put_command(&mut self, vi: usize, ns: u64, c: &GuidanceCommand) {
         let ch = match self.vehicles[vi].command {
             Some(ch) => ch,
             None => {
@@ -267,6 +294,58 @@ impl Encoder {
             }
         };
         self.out.put(ch, ns, c);
+    }
+
+    /// Writes the query of a guidance interrupt: sequence, interrupt kind, the vehicle's engine
+    /// count, the phase's timeout and the state of `sample`, at the sample's sim time.
+    pub(super) fn interrupt(&mut self, vehicle: &str, phase: u32, sequence: u64, kind: u8, sample: &PointSample) {
+        if self.out.error.is_some() {
+            return;
+        }
+        let Some(vi) = self.vehicle_index(vehicle) else {
+            return;
+        };
+        let state = match self.builder.fill(vehicle, phase, sample) {
+            Ok(s) => s.clone(),
+            Err(e) => {
+                self.out.fail(e);
+                return;
+            }
+        };
+        let ns = u64::try_from(state.header.stamp.to_nanos()).expect("sim_time_ns gives non-negative times");
+        let v = &mut self.vehicles[vi];
+        if v.queries.len() == RECENT_QUERIES {
+            v.queries.remove(0);
+        }
+        v.queries.push((sequence, ns));
+        let q = GuidanceQuery {
+            header: state.header.clone(),
+            sequence,
+            interrupt: kind,
+            engine_count: v.engine_count,
+            timeout_s: self.timeouts.iter().find(|(id, _)| *id == phase).map_or(0.0, |(_, t)| *t),
+            state,
+        };
+        self.record_query(&q);
+    }
+
+    /// Writes the answer `c` received at the interrupt of query `at_sequence`: at that query's
+    /// log time, stamped with the time of the query it answers (`c.sequence`; the receiving
+    /// query's when that one is no longer known).
+    pub(super) fn answer(&mut self, vehicle: &str, at_sequence: u64, c: &Command) {
+        if self.out.error.is_some() {
+            return;
+        }
+        let Some(vi) = self.vehicle_index(vehicle) else {
+            return;
+        };
+        let time_of = |seq: u64| self.vehicles[vi].queries.iter().rev().find(|(s, _)| *s == seq).map(|(_, ns)| *ns);
+        let Some(ns) = time_of(at_sequence).or_else(|| self.last.map(|(_, _, ns)| ns)) else {
+            return;
+        };
+        let stamp_ns = time_of(c.sequence).unwrap_or(ns);
+        let msg = command_to_wire(c, stamp(stamp_ns), self.builder.frame_id());
+        self.put_command(vi, ns, &msg);
     }
 
     /// Records, in real-time mode, that the command answering query `command_sequence` was
