@@ -64,6 +64,7 @@ goal = [{ var = "apo_alt_km", phase = 10, value = 1000.0, tol = 1e-6 }]
     let s = solved(&text);
     let (r0, ra) = (RE + ALT0_M, RE + 1_000_000.0);
     let want = (MU * (2.0 / r0 - 2.0 / (r0 + ra))).sqrt();
+    println!("apoapsis targeting: speed error {:.3e} m/s in {} trajectories", s.x[0] - want, s.trajectories);
     assert!((s.x[0] - want).abs() < 1e-6, "speed {} m/s, closed form {want} m/s\n{}", s.x[0], s.report);
     assert!(s.trajectories <= 12, "{} trajectories\n{}", s.trajectories, s.report);
 }
@@ -88,6 +89,12 @@ goal = [
     let (r0, a, e) = (RE + ALT0_M, 7_200_000.0, 0.1);
     let v = (MU * (2.0 / r0 - 1.0 / a)).sqrt();
     let gamma = ((MU * a * (1.0 - e * e)).sqrt() / (r0 * v)).acos().to_degrees();
+    println!(
+        "sma/ecc targeting: speed error {:.3e} m/s, fpa error {:.3e} deg in {} trajectories",
+        s.x[0] - v,
+        s.x[1] - gamma,
+        s.trajectories
+    );
     assert!((s.x[0] - v).abs() < 1e-5, "speed {} vs {v}\n{}", s.x[0], s.report);
     // Two solutions ±γ exist; the iteration starts at +2° and must find +γ.
     assert!((s.x[1] - gamma).abs() < 1e-7, "fpa {} vs {gamma}\n{}", s.x[1], s.report);
@@ -108,6 +115,12 @@ extremum = { var = "peri_alt_km", phase = 10, sense = "max", tol = 1e-9 }
     let r0 = RE + ALT0_M;
     let a = 1.0 / (2.0 / r0 - 7500.0f64.powi(2) / MU);
     let want_km = (2.0 * a - r0 - RE) / 1e3;
+    println!(
+        "extremum: fpa {:.3e} deg, periapsis error {:.3e} km in {} trajectories",
+        s.x[0],
+        s.values[0] - want_km,
+        s.trajectories
+    );
     assert!(s.x[0].abs() < 2e-3, "fpa {} deg, want 0\n{}", s.x[0], s.report);
     assert!((s.values[0] - want_km).abs() < 1e-6, "periapsis {} km vs {want_km}\n{}", s.values[0], s.report);
 }

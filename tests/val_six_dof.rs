@@ -81,6 +81,10 @@ fn val_torque_free_conserves_energy_and_angular_momentum() {
             worst = (de, dh, d.s.t_s);
         }
     }
+    println!(
+        "torque-free: energy rel err {:.2e}, momentum rel err {:.2e} (worst at t = {} s)",
+        worst.0, worst.1, worst.2
+    );
     assert!(points.len() > 100, "{} samples", points.len());
     assert!(
         worst.0 < 1e-11 && worst.1 < 1e-11,
@@ -110,6 +114,7 @@ fn val_axisymmetric_precession_closed_form() {
             worst = (err, t);
         }
     }
+    println!("axisymmetric precession: body rate error {:.3e} rad/s (at t = {} s)", worst.0, worst.1);
     assert!(worst.0 < 1e-10, "body rate error {:.3e} rad/s at t = {} s", worst.0, worst.1);
 }
 
@@ -127,6 +132,7 @@ fn val_sphere_three_dof_equals_six_dof() {
     assert!((a.s.t_s - 30.0).abs() < 1e-9);
     let dr = (a.s.r_m - b.s.r_m).norm();
     let dv = (a.s.v_m_s - b.s.v_m_s).norm();
+    println!("3DOF vs 6DOF sphere after 30 s: |dr| = {dr:.3e} m, |dv| = {dv:.3e} m/s");
     assert!(dr < 1e-6 && dv < 1e-8, "3DOF vs 6DOF: |dr| = {dr:.3e} m, |dv| = {dv:.3e} m/s");
     assert!(a.geo.alt_m < 9144.0 - 1000.0, "the sphere fell: alt {} m", a.geo.alt_m);
 }
@@ -236,6 +242,7 @@ fn val_inertia_rate_term_conserves_spin_momentum() {
     for d in &points {
         worst = worst.max((izz(d.s.mass_kg) * d.s.omega_body_rad_s.z / h0 - 1.0).abs());
     }
+    println!("variable inertia: Izz·r drift {worst:.3e} relative");
     assert!(worst < 1e-9, "Izz·r drifts by {worst:.3e} relative");
 }
 

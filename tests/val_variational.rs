@@ -77,6 +77,7 @@ fn val_stm_matches_perturbed_trajectories() {
             worst = (err, j);
         }
     }
+    println!("STM vs perturbed trajectories: worst column {} differs by {:.3e} relative", worst.1, worst.0);
     assert!(worst.0 < 1e-6, "column {} differs by {:.3e} relative", worst.1, worst.0);
 }
 
@@ -91,6 +92,7 @@ fn val_stm_is_symplectic() {
         j[(i + 3, i)] = -1.0;
     }
     let err = (phi.transpose() * &j * &phi - &j).norm() / phi.norm_squared();
+    println!("symplectic residual |Φᵀ J Φ − J| / |Φ|² = {err:.3e}");
     assert!(err < 1e-8, "|Φᵀ J Φ − J| / |Φ|² = {err:.3e}");
 }
 

@@ -100,7 +100,34 @@ fn late_command_records_where_it_was_applied() {
         events.iter().filter_map(|(t, e)| applied_from_event(e).map(|a| (*t, a))).collect();
     assert_eq!(applied, [(3 * NS, Applied { command_sequence: 1, interrupt_sequence: 3 })]);
     let mut link = RecordedGuidance::from_recording(&path).unwrap();
-    assert_eq!(link.exchange(&query(1, &d1), 1.0).unwrap(), LinkAnswer::Timeout);
-    assert_eq!(link.exchange(&query(2, &d2), 1.0).unwrap(), LinkAnswer::Timeout);
+    // Queries 1 and 2 got no command and the run logged no timeout: the real-time run kept the
+    // command in effect, and so does the re-run.
+    assert_eq!(link.exchange(&query(1, &d1), 1.0).unwrap(), LinkAnswer::Keep);
+    assert_eq!(link.exchange(&query(2, &d2), 1.0).unwrap(), LinkAnswer::Keep);
     assert_eq!(link.exchange(&query(3, &d3), 1.0).unwrap(), LinkAnswer::Command(Command { sequence: 3, ..c1 }));
+}
+
+/// Lockstep with a timeout: the query that timed out (a TIMEOUT event at its time) is answered
+/// `Timeout` by the re-run's link, so the phase's policy applies again.
+#[test]
+fn timed_out_query_reruns_as_timeout() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("lockstep.mcap");
+    let m = mission("leo_j2.toml", &[]);
+    let rec = Recorder::create(&path, &run_info(&m)).unwrap();
+    let mut sink = RecorderSink::new(rec, &m, &SinkOptions::default()).unwrap();
+    let d1 = derived(1.0);
+    sink.guidance(&query(1, &d1), None).unwrap();
+    let ev = crate::mission::PhaseEventRecord {
+        t_s: 1.0,
+        vehicle: "sat".into(),
+        phase: 10,
+        kind: PhaseEventKind::Timeout,
+        criterion: None,
+        detail: Some("no answer to query 1 within 1 s; policy hold".into()),
+    };
+    sink.event(&ev).unwrap();
+    sink.finish().unwrap();
+    let mut link = RecordedGuidance::from_recording(&path).unwrap();
+    assert_eq!(link.exchange(&query(1, &d1), 1.0).unwrap(), LinkAnswer::Timeout);
 }
