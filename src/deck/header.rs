@@ -77,10 +77,55 @@ pub fn header_print(m: &Mission) -> String {
             }
         };
         let _ = writeln!(s, "  initial state        {init}");
+        if let Some(rb) = &v.rigid_body {
+            let i = &rb.inertia;
+            let inertia = if i.is_constant() {
+                let t = i.tensor(&mut |_| 0.0);
+                format!(
+                    "Ixx {} Iyy {} Izz {} Ixy {} Ixz {} Iyz {} kg m^2",
+                    t[(0, 0)],
+                    t[(1, 1)],
+                    t[(2, 2)],
+                    -t[(0, 1)],
+                    -t[(0, 2)],
+                    -t[(1, 2)]
+                )
+            } else {
+                "tables".into()
+            };
+            let _ = writeln!(s, "  rigid body           {inertia}");
+            let att = match rb.initial.euler_ned_rad {
+                Some(e) => format!(
+                    "yaw {} pitch {} roll {} deg from NED",
+                    e[0].to_degrees(),
+                    e[1].to_degrees(),
+                    e[2].to_degrees()
+                ),
+                None => "from the launch frame".into(),
+            };
+            let w = rb.initial.rates_rad_s.map(f64::to_degrees);
+            let _ = writeln!(
+                s,
+                "  initial rotation     {att}; rates {w:?} deg/s relative to {:?}",
+                rb.initial.rates_relative_to
+            );
+        }
+        if v.ablation.is_some() {
+            let _ = writeln!(s, "  ablation             tables (in phases with ablation on)");
+        }
     }
     for p in &m.phases {
         let _ = writeln!(s, "\nPhase {} (vehicle `{}`)", p.id, m.vehicles[p.vehicle].name);
         let _ = writeln!(s, "  integrator           {}", p.method);
+        let dof = if p.six_dof { "6 (rigid body)" } else { "3 (point mass)" };
+        let extra = if p.variational { ", with the variational equations (STM)" } else { "" };
+        let _ = writeln!(s, "  degrees of freedom   {dof}{extra}");
+        if p.ablation {
+            let _ = writeln!(s, "  ablation             on");
+        }
+        if let Some(a) = &p.attitude_init {
+            let _ = writeln!(s, "  attitude at start    {a:?}");
+        }
         let step = match p.step {
             StepControl::Fixed { step_s } => format!("fixed {step_s} s"),
             StepControl::Variable { initial_step_s, min_step_s, max_step_s, rel_tol, abs_tol } => {
