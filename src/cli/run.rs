@@ -380,6 +380,11 @@ fn run(args: &RunArgs, stop: &Arc<AtomicBool>) -> Result<()> {
         }
     };
     write_summary_with(&mission, &summary, extra, create("summary.json")?).context("writing summary.json")?;
+    for snap in mats::mission::snapshot::saved(&mission, &summary.phase_ends) {
+        let path = dir.join(snap.file_name());
+        snap.write(&path)?;
+        eprintln!("saved {}", path.display());
+    }
     for (name, f) in &summary.finals {
         eprintln!(
             "{name}: t = {} s, phase {}, r = [{:.3}, {:.3}, {:.3}] m, v = [{:.6}, {:.6}, {:.6}] m/s, mass {} kg",

@@ -75,6 +75,10 @@ pub fn header_print(m: &Mission) -> String {
             InitialState::FromVehicle { vehicle, phase } => {
                 format!("separates from `{}` at the start of its phase {phase}", m.vehicles[*vehicle].name)
             }
+            InitialState::Restore(r) => format!(
+                "restored from the end of phase {} of `{}` in mission `{}` at t = {} s",
+                r.phase, r.vehicle, r.mission, r.t_s
+            ),
         };
         let _ = writeln!(s, "  initial state        {init}");
         if let Some(rb) = &v.rigid_body {

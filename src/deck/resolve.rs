@@ -88,6 +88,8 @@ fn table_at(text: &str, offset: usize) -> Option<String> {
 struct Ctx<'a> {
     text: &'a str,
     file: &'a str,
+    /// Folder that relative file names in the deck are relative to.
+    base_dir: Option<&'a std::path::Path>,
 }
 
 impl Ctx<'_> {
@@ -139,7 +141,7 @@ pub fn resolve(
     file: &str,
     base_dir: Option<&std::path::Path>,
 ) -> Result<Mission, DeckError> {
-    let cx = Ctx { text, file };
+    let cx = Ctx { text, file, base_dir };
     let epoch =
         crate::time::parse_epoch(&input.mission.epoch).map_err(|e| cx.invalid(&["mission", "epoch"], e.to_string()))?;
     let frame = match input.mission.frame.as_deref().unwrap_or("j2000") {
@@ -179,6 +181,22 @@ pub fn resolve(
         vehicles.push(resolve_vehicle(&cx, name, v, &vehicle_names, &phases, &body)?);
     }
     check_six_dof(&cx, &phases, &vehicles)?;
+    for v in &vehicles {
+        if let InitialState::Restore(s) = &v.initial {
+            if s.epoch != input.mission.epoch.trim() || s.frame != frame.name() {
+                return Err(cx.invalid(
+                    &["vehicle", &v.name, "initial", "restore", "file"],
+                    format!(
+                        "the snapshot was saved with epoch `{}` in frame {}, this deck has `{}` in {}",
+                        s.epoch,
+                        s.frame,
+                        input.mission.epoch.trim(),
+                        frame.name()
+                    ),
+                ));
+            }
+        }
+    }
     for ph in phases.iter().filter(|ph| ph.ablation) {
         let v = &vehicles[ph.vehicle];
         if v.ablation.is_none() {

@@ -284,6 +284,14 @@ pub enum InitialInput {
     Geodetic(GeodeticInput),
     Pad(PadInput),
     FromVehicle(FromVehicleInput),
+    Restore(RestoreInput),
+}
+
+/// `initial.restore = { file = "save_sat_20.json" }`: a snapshot saved by a `save = true` phase.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RestoreInput {
+    pub file: String,
 }
 
 #[derive(Debug, Deserialize)]
@@ -375,6 +383,8 @@ pub struct PhaseInput {
     pub dof: Option<u8>,
     /// Integrate the state transition matrix with the trajectory (3DOF).
     pub variational: Option<bool>,
+    /// Save the state at the end of this phase (this phase only; not carried over).
+    pub save: Option<bool>,
     /// Attitude at the phase start (applies to this phase only).
     pub attitude_init: Option<AttitudeInitInput>,
     /// Whether the vehicle's ablation tables act (carries over; default false).

@@ -50,6 +50,9 @@ pub enum InitialState {
         /// Firing azimuth, clockwise from north, rad.
         azimuth_rad: f64,
     },
+    /// A saved phase end of an earlier run (`save = true`): the flight continues from it at
+    /// its time, mass, propellant, attitude and body rates.
+    Restore(Box<super::snapshot::Snapshot>),
     /// The state of another vehicle at the start of one of its phases (a separated stage).
     FromVehicle {
         /// Index of the parent vehicle.

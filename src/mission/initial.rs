@@ -35,6 +35,7 @@ pub fn initial_state(init: &InitialState, body: &CentralBody) -> Option<(Vector3
             let r = on_surface(lat_rad, lon_rad, alt_m);
             Some((r, omega.cross(&r)))
         }
+        InitialState::Restore(ref s) => Some((Vector3::from(s.r_m), Vector3::from(s.v_m_s))),
         InitialState::FromVehicle { .. } => None,
     }
 }

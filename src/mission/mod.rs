@@ -4,6 +4,7 @@
 mod config;
 mod initial;
 pub mod run;
+pub mod snapshot;
 
 pub use config::{InitialState, IntegrationFrame, Mission, OutputConfig, Vehicle};
 pub use initial::{initial_state, launch_frame};

@@ -271,7 +271,7 @@ pub fn run_with_guidance(
     for vi in flight_order(mission) {
         let v = &mission.vehicles[vi];
         let start = match initial_state(&v.initial, &mission.body) {
-            Some((r, v)) => (0.0, r, v),
+            Some((r, vel)) => (if let super::InitialState::Restore(s) = &v.initial { s.t_s } else { 0.0 }, r, vel),
             None => {
                 let super::InitialState::FromVehicle { vehicle: parent, phase } = v.initial else {
                     unreachable!("initial_state returns None only for FromVehicle")
@@ -394,6 +394,13 @@ fn fly(
     if let Some(rb) = &vehicle.rigid_body {
         (st.attitude, st.omega_body_rad_s) =
             super::initial::initial_rotation(&rb.initial, &mission.body, t0, &r0, st.attitude);
+    }
+    if let super::InitialState::Restore(s) = &vehicle.initial {
+        st.mass = s.mass_kg;
+        st.propellant = s.propellant_kg;
+        let [w, x, y, z] = s.attitude_wxyz;
+        st.attitude = UnitQuaternion::new_unchecked(nalgebra::Quaternion::new(w, x, y, z));
+        st.omega_body_rad_s = Vector3::from(s.omega_body_rad_s);
     }
     let mut phase_id = vehicle.first_phase;
     let mut changes = 0u32;

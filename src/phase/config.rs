@@ -226,6 +226,8 @@ pub struct Phase {
     pub six_dof: bool,
     /// Whether the phase integrates the variational equations (the state transition matrix).
     pub variational: bool,
+    /// Whether the vehicle's state at the end of this phase is saved (`save_<vehicle>_<id>.json`).
+    pub save: bool,
     /// Attitude set at the phase start before the law takes effect (not carried over).
     #[serde(skip)]
     pub attitude_init: Option<crate::steering::AttitudeInit>,

@@ -52,6 +52,7 @@ pub(super) fn default_phase(vehicle: usize, engines: usize, body: &CentralBody) 
         guidance: None,
         six_dof: false,
         variational: false,
+        save: false,
         attitude_init: None,
         ablation: false,
     }
@@ -201,6 +202,7 @@ pub(super) fn supersede(
     if let Some(v) = p.variational {
         ph.variational = v;
     }
+    ph.save = p.save.unwrap_or(false);
     if let Some(d) = p.dof {
         ph.six_dof = match d {
             3 => false,

@@ -228,6 +228,20 @@ pub(super) fn resolve_initial(
                 azimuth_rad: deg(cx, &path("azimuth_deg"), p.azimuth_deg, -360.0, 360.0)?,
             }
         }
+        InitialInput::Restore(r) => {
+            let path = ["vehicle", name, "initial", "restore", "file"];
+            let file = std::path::PathBuf::from(&r.file);
+            let file = match cx.base_dir {
+                Some(dir) if file.is_relative() => dir.join(file),
+                _ => file,
+            };
+            let snap = crate::mission::snapshot::Snapshot::read(&file).map_err(|e| cx.invalid(&path, e.to_string()))?;
+            let state = snap.r_m.iter().chain(&snap.v_m_s).chain(&snap.attitude_wxyz).chain(&snap.omega_body_rad_s);
+            if !(state.copied().all(f64::is_finite) && snap.t_s.is_finite() && snap.mass_kg > 0.0) {
+                return Err(cx.invalid(&path, format!("{}: non-finite state or non-positive mass", file.display())));
+            }
+            InitialState::Restore(Box::new(snap))
+        }
         InitialInput::FromVehicle(f) => {
             let path = |key: &'static str| ["vehicle", name, "initial", "from_vehicle", key];
             let parent = names.iter().position(|n| *n == f.vehicle).ok_or_else(|| {
