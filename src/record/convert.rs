@@ -222,10 +222,17 @@ impl StateBuilder {
     }
 }
 
-/// The rotation body-fixed → integration frame at `t_s` (the pose of `earth` in `mats_<frame>`):
-/// a turn of θ(t) about +z.
+/// The rotation body-fixed → integration frame at `t_s` (the pose of the central body's frame
+/// in `mats_<frame>`): a turn of θ(t) about +z for the Earth, the body's own orientation (a
+/// tilted pole, the Moon's librations) otherwise.
 pub fn earth_orientation(rotation: &UniformRotation, t_s: f64) -> UnitQuaternion<f64> {
-    UnitQuaternion::from_axis_angle(&Vector3::z_axis(), rotation.angle_rad(t_s))
+    match rotation.axes {
+        crate::body::SpinAxes::FrameZ => UnitQuaternion::from_axis_angle(&Vector3::z_axis(), rotation.angle_rad(t_s)),
+        _ => {
+            let body_to_frame = rotation.inertial_to_body(t_s).transpose();
+            UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(body_to_frame))
+        }
+    }
 }
 
 /// Rotation east-north-up at (`lat_rad`, `lon_rad`) → body-fixed (columns: the east, north and
@@ -317,4 +324,31 @@ pub fn applied_from_event(e: &PhaseEvent) -> Option<Applied> {
     let rest = e.detail.strip_prefix(APPLIED_PREFIX)?;
     let (c, i) = rest.split_once(APPLIED_MIDDLE)?;
     Some(Applied { command_sequence: c.parse().ok()?, interrupt_sequence: i.parse().ok()? })
+}
+
+#[cfg(test)]
+mod orientation_tests {
+    use super::*;
+    use crate::body::CentralBody;
+
+    /// The recorded pose of the body frame rotates body-fixed vectors exactly as the engine's
+    /// own rotation does, for the Earth (about z) and for the Moon (librating IAU frame).
+    #[test]
+    fn body_frame_pose_matches_the_engine_rotation() {
+        let earth = CentralBody::earth_wgs84();
+        let mission = crate::deck::load_str(
+            "[mission]\nname = \"m\"\nepoch = \"2024-01-01T00:00:00 TDB\"\ncentral_body = \"moon\"\n\
+             [vehicle.s]\nmass_kg = 1.0\ninitial.cartesian = { r_m = [1.9e6, 0.0, 0.0], v_m_s = [0.0, 1600.0, 0.0] }\n\
+             [phase.1]\nduration_s = 1.0\n",
+            "m.toml",
+            &[],
+        )
+        .expect("moon deck");
+        let r_bf = Vector3::new(1.2e6, -0.7e6, 0.9e6);
+        for (rot, t) in [(earth.rotation, 3_600.0), (mission.body.rotation, 86_400.0 * 3.0)] {
+            let via_pose = earth_orientation(&rot, t) * r_bf;
+            let via_engine = rot.to_inertial(t, &r_bf);
+            assert!((via_pose - via_engine).norm() < 1e-6, "{via_pose:?} vs {via_engine:?}");
+        }
+    }
 }
