@@ -100,11 +100,13 @@ pub(crate) struct Eval {
     pub(crate) area_m2: f64,
     pub(crate) air: Air,
     pub(crate) v_air_m_s: Vector3<f64>,
+    /// Geodetic altitude where the air was needed, else NaN, m.
+    pub(crate) alt_m: f64,
 }
 
 /// Table arguments at one instant: the common ones directly, any other through the symbol
 /// table (built from the kinematic state).
-struct Args<'b> {
+pub(crate) struct Args<'b> {
     t: f64,
     t0: f64,
     r: Vector3<f64>,
@@ -122,8 +124,9 @@ struct Args<'b> {
 }
 
 impl Args<'_> {
+    /// The value of `var` at this instant.
     #[inline]
-    fn get(&self, var: Var) -> f64 {
+    pub(crate) fn get(&self, var: Var) -> f64 {
         match var {
             Var::TimeS => self.t,
             Var::TimeMin => self.t / 60.0,
@@ -377,23 +380,50 @@ impl<'a> PointMass3Dof<'a> {
             area_m2: args.area_m2,
             air,
             v_air_m_s: v_air,
+            alt_m,
+        }
+    }
+
+    /// The table arguments of the evaluation `e` of state `y` at `t` (what the force tables
+    /// saw there).
+    pub(crate) fn args_of(&self, t: f64, y: &[f64], e: &Eval) -> Args<'a> {
+        let airspeed = e.v_air_m_s.norm();
+        let sound = e.air.speed_of_sound_m_s;
+        Args {
+            t,
+            t0: self.t_phase_start_s,
+            r: Vector3::new(y[0], y[1], y[2]),
+            v: Vector3::new(y[3], y[4], y[5]),
+            mass: self.mass_of(y),
+            propellant: self.propellant_of(y),
+            alt_m: e.alt_m,
+            mach: if sound > 0.0 { airspeed / sound } else { 0.0 },
+            airspeed,
+            q_pa: 0.5 * e.air.density_kg_m3 * airspeed * airspeed,
+            aoa_rad: e.aoa_rad,
+            area_m2: e.area_m2,
+            body: self.body,
         }
     }
 
     /// The sample (state plus force-model outputs) at `t_s` for state `y`. Air data outside the
     /// atmosphere model's range reads as zero here; only a force evaluation needing it fails.
     pub fn sample(&mut self, t_s: f64, t_phase_start_s: f64, y: &[f64]) -> Sample {
-        let fault = self.fault.take();
-        let s = self.sample_inner(t_s, t_phase_start_s, y);
-        self.fault = fault;
-        s
+        self.sample_and_eval(t_s, t_phase_start_s, y).0
     }
 
-    fn sample_inner(&mut self, t_s: f64, t_phase_start_s: f64, y: &[f64]) -> Sample {
+    /// [`Self::sample`] with the evaluation it was made from (for the 6DOF moments).
+    pub(crate) fn sample_and_eval(&mut self, t_s: f64, t_phase_start_s: f64, y: &[f64]) -> (Sample, Eval) {
+        let fault = self.fault.take();
+        let e = self.evaluate(t_s, y, true);
+        self.fault = fault;
+        (self.sample_from(t_s, t_phase_start_s, y, &e), e)
+    }
+
+    fn sample_from(&self, t_s: f64, t_phase_start_s: f64, y: &[f64], e: &Eval) -> Sample {
         let r = Vector3::new(y[0], y[1], y[2]);
         let v = Vector3::new(y[3], y[4], y[5]);
         let mass = self.mass_of(y);
-        let e = self.evaluate(t_s, y, true);
         let airspeed = e.v_air_m_s.norm();
         let sensed_inertial = (e.drag_m_s2 * mass + e.thrust_inertial_n) / mass + e.lift_m_s2;
         Sample {

@@ -63,7 +63,6 @@ pub fn search<E>(
         gc = g(c, &mut trials)?;
         expansions += 1;
     }
-    let _ = ga;
     let mut pts = [(a, ga), (b, gb), (c, gc)];
     pts.sort_by(|p, q| p.0.total_cmp(&q.0));
     while (trials.len() as u32) < max_trajectories {

@@ -133,7 +133,8 @@ pub fn solve(mission: &Mission, file: &str, base_dir: Option<&Path>) -> Result<S
         })
         .collect::<Result<Vec<f64>, _>>()?;
     let mut n = 0u32;
-    let mut fly = |x: &[f64]| -> Result<(Mission, RunSummary), IterateError> {
+    // Flies one trajectory; returns it with its 1-based number.
+    let mut fly = |x: &[f64]| -> Result<(Mission, RunSummary, u32), IterateError> {
         n += 1;
         let ov = overrides_for(&cfg.vary, x);
         let inputs = ov.join(" ");
@@ -144,7 +145,7 @@ pub fn solve(mission: &Mission, file: &str, base_dir: Option<&Path>) -> Result<S
         })?;
         let s =
             crate::mission::run(&m, &mut Quiet).map_err(|e| IterateError::Run { n, inputs, source: Box::new(e) })?;
-        Ok((m, s))
+        Ok((m, s, n))
     };
     let bounds: Vec<Bounds> = cfg
         .vary
@@ -154,11 +155,9 @@ pub fn solve(mission: &Mission, file: &str, base_dir: Option<&Path>) -> Result<S
     let mut report = String::new();
     match &cfg.objective {
         Objective::Goals(goals) => {
-            let mut count = 0u32;
             let res = newton::solve(&x0, &bounds, cfg.max_trajectories, |x| {
-                let (m, s) = fly(x)?;
-                count += 1;
-                goals.iter().map(|g| Ok((read(&g.probe, &s, &m, count)? - g.value) / g.tol)).collect()
+                let (m, s, n) = fly(x)?;
+                goals.iter().map(|g| Ok((read(&g.probe, &s, &m, n)? - g.value) / g.tol)).collect()
             })?;
             let values: Vec<f64> = res.scaled_residuals.iter().zip(goals).map(|(r, g)| g.value + r * g.tol).collect();
             write_newton_report(&mut report, cfg, goals, &res);
@@ -172,11 +171,9 @@ pub fn solve(mission: &Mission, file: &str, base_dir: Option<&Path>) -> Result<S
             })
         }
         Objective::Extremum { probe, maximize, tol } => {
-            let mut count = 0u32;
             let res = extremum::search(x0[0], &bounds[0], *maximize, *tol, cfg.max_trajectories, |x| {
-                let (m, s) = fly(&[x])?;
-                count += 1;
-                read(probe, &s, &m, count)
+                let (m, s, n) = fly(&[x])?;
+                read(probe, &s, &m, n)
             })?;
             let _ = writeln!(
                 report,

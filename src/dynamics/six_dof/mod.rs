@@ -27,7 +27,7 @@ use super::rigid_body::{angular_acceleration, quat_derivative, InertiaError, Mas
 use super::variational::{gravity_gradient, stm_derivative, STM_LEN};
 use super::PointMass3Dof;
 use crate::integrate::OdeSystem;
-use crate::vars::{Derived, Sample, Var};
+use crate::vars::{Sample, Var};
 use config::RigidBodyConfig;
 use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
 
@@ -131,17 +131,13 @@ impl<'a> Flight<'a> {
         if self.rigid.is_none() {
             return self.tr.sample(t_s, t_phase_start_s, y);
         }
-        let q = state_attitude(y);
-        self.tr.attitude_state = Some(q);
-        let mut s = self.tr.sample(t_s, t_phase_start_s, &y[..ABLATED + 1]);
-        let fault = self.tr.fault.take();
-        let e = self.tr.evaluate(t_s, &y[..ABLATED + 1], true);
+        self.tr.attitude_state = Some(state_attitude(y));
+        let (mut s, e) = self.tr.sample_and_eval(t_s, t_phase_start_s, &y[..ABLATED + 1]);
         let omega = state_rates(y);
         if let Some(m) = self.moments(t_s, y, &e) {
             s.aero_force_body_n = m.aero_force_body_n;
             s.aero_moment_body_nm = m.aero_moment_cg_nm;
         }
-        self.tr.fault = fault;
         s.omega_body_rad_s = omega;
         s
     }
@@ -159,30 +155,14 @@ impl<'a> Flight<'a> {
         let aero_force_body_n = inv * ((e.drag_m_s2 + e.lift_m_s2) * mass);
         let airspeed = v_air_body.norm();
         let qbar = 0.5 * e.air.density_kg_m3 * airspeed * airspeed;
-        let mach = if e.air.speed_of_sound_m_s > 0.0 { airspeed / e.air.speed_of_sound_m_s } else { 0.0 };
-        let t0 = self.tr.t_phase_start_s;
-        let body = self.tr.body;
+        let args = self.tr.args_of(t, &y[..ABLATED + 1], e);
         let mut lookup = |var: Var| -> f64 {
             match var {
-                Var::TimeS => t,
-                Var::PhaseTimeS => t - t0,
-                Var::Mass => mass,
-                Var::Mach => mach,
-                Var::Airspeed => airspeed,
-                Var::DynPressure => qbar,
-                Var::RefArea => e.area_m2,
-                Var::Alpha => e.aoa_rad[0].to_degrees(),
-                Var::AlphaPitch => e.aoa_rad[1].to_degrees(),
-                Var::AlphaYaw => e.aoa_rad[2].to_degrees(),
                 Var::Beta if airspeed > 0.0 => (v_air_body.y / airspeed).clamp(-1.0, 1.0).asin().to_degrees(),
                 Var::RollRate => omega.x.to_degrees(),
                 Var::PitchRate => omega.y.to_degrees(),
                 Var::YawRate => omega.z.to_degrees(),
-                other => {
-                    let r = Vector3::new(y[0], y[1], y[2]);
-                    let v = Vector3::new(y[3], y[4], y[5]);
-                    other.eval(&Derived::new(&Sample::kinematic(t, t0, r, v, mass), body))
-                }
+                other => args.get(other),
             }
         };
         let mut m_ref = Vector3::zeros();
