@@ -2,13 +2,13 @@
 //! everything (deck loading is done once, outside the timing).
 //!
 //! - `missions/leo_j2_one_day`: point mass + J2, one day, RKF7(8) at the deck's tolerance
-//!   (1e-15; 0.4 mm from the reference, tests/val_leo_j2.rs). Target ≤ 10 ms.
+//!   (1e-15; 0.4 mm from the reference, tests/integration/val_leo_j2.rs). Target ≤ 10 ms.
 //! - `missions/leo_sh12_one_day`: EIGEN-6S 12×12 in a uniformly rotating Earth, one day,
-//!   RKF7(8) at the deck's tolerance (0.4 mm, tests/val_leo_sh12.rs). Target ≤ 30 ms.
+//!   RKF7(8) at the deck's tolerance (0.4 mm, tests/integration/val_leo_sh12.rs). Target ≤ 30 ms.
 //! - `missions/ballistic_sphere`: 46 s drop through the US 1976 atmosphere to the ground,
-//!   with the impact located to 1e-9 s (tests/val_ballistic_sphere.rs).
+//!   with the impact located to 1e-9 s (tests/integration/val_ballistic_sphere.rs).
 //! - `missions/nesc_atmos_02_tumbling_brick_30s`: NESC case 2, 6DOF, 30 s with a print every
-//!   0.1 s (300 steps of RKF7(8)); inside the check-case envelope (tests/val_nesc.rs).
+//!   0.1 s (300 steps of RKF7(8)); inside the check-case envelope (tests/integration/val_nesc.rs).
 //!   Target ≤ 2 ms.
 //!
 //! Per-step costs of each integrator on a J2 right-hand side are in `benches/integrators.rs`.

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Regenerates the sample recordings in bags/ with the current mats, from the decks in
 # launch_configs/ and coarse print intervals (each file stays below 200 kB).
-# tests/record_bags.rs fails when the recording format changes and these were not regenerated:
+# tests/integration/record_bags.rs fails when the recording format changes and these were not regenerated:
 # run this script, check `git diff --stat bags/`, and commit the new files with the change.
 #
 #   scripts/regen_bags.sh            # builds mats (debug) and rewrites bags/*.mcap

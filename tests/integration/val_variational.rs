@@ -3,7 +3,7 @@
 //! symplectic identity Φᵀ J Φ = J of a conservative field, and the carry-over of Φ across
 //! phases.
 
-mod common;
+use crate::common;
 
 use common::Points;
 use nalgebra::{DMatrix, Vector3};

@@ -3,7 +3,7 @@
 
 use mats::mission::{PhaseEventKind, PhaseEventRecord, RunError};
 
-mod common;
+use crate::common;
 use common::Events;
 
 const BASE: &str = r#"

@@ -5,7 +5,7 @@
 
 use mats::mission::{PhaseEventKind, PhaseEventRecord, RunError};
 
-mod common;
+use crate::common;
 use common::Events;
 
 const DECK: &str = r#"

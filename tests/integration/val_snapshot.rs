@@ -2,7 +2,7 @@
 //! in one go (the JSON snapshot round-trips every f64 exactly and each phase starts its own
 //! integrator); a snapshot from another mission epoch is rejected.
 
-mod common;
+use crate::common;
 
 use common::Points;
 use mats::mission::snapshot::{saved, Snapshot};

@@ -2,7 +2,7 @@
 //! the closed-form precession of an axisymmetric body, 3DOF = 6DOF for a sphere without
 //! moments, Earth-relative initial rates, and the deck's rejection of non-physical input.
 
-mod common;
+use crate::common;
 
 use common::Points;
 use mats::dynamics::rigid_body::inertia_tensor;

@@ -3,7 +3,7 @@
 use mats::deck::{load_str, DeckError};
 use proptest::prelude::*;
 
-const GOOD: &str = include_str!("../launch_configs/leo_j2.toml");
+const GOOD: &str = include_str!("../../launch_configs/leo_j2.toml");
 
 fn err(text: &str) -> DeckError {
     load_str(text, "deck.toml", &[]).expect_err("the deck must be rejected")
