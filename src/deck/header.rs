@@ -113,6 +113,17 @@ pub fn header_print(m: &Mission) -> String {
                 "  initial rotation     {att}; rates {w:?} deg/s relative to {:?}",
                 rb.initial.rates_relative_to
             );
+            if let Some(ap) = &rb.autopilot {
+                let limit = match ap.max_moment_body_nm {
+                    Some(m) => format!("limits {} {} {} N m", m.x, m.y, m.z),
+                    None => "no moment limit".into(),
+                };
+                let _ = writeln!(
+                    s,
+                    "  autopilot            bandwidth {} rad/s, damping {}, {limit}",
+                    ap.bandwidth_rad_s, ap.damping
+                );
+            }
         }
         if v.ablation.is_some() {
             let _ = writeln!(s, "  ablation             tables (in phases with ablation on)");

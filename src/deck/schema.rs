@@ -184,6 +184,20 @@ pub struct RigidBodyInput {
     /// "inertial" (default) or "earth".
     pub rates_relative_to: Option<String>,
     pub aero: Option<AeroMomentsInput>,
+    pub autopilot: Option<AutopilotInput>,
+}
+
+/// `[vehicle.NAME.rigid_body.autopilot]`: the attitude loop that executes guidance attitude
+/// commands in 6DOF phases.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AutopilotInput {
+    /// Natural frequency of the attitude loop, rad/s.
+    pub bandwidth_rad_s: f64,
+    /// Damping ratio (default 0.7).
+    pub damping: Option<f64>,
+    /// Largest control moment per body axis, N·m (default: unlimited).
+    pub max_moment_nm: Option<[f64; 3]>,
 }
 
 /// `aero = { span_m, chord_m, cl, cm, cn, clp_per_rad, … }`: moment coefficients about the

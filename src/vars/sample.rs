@@ -70,6 +70,12 @@ pub struct Sample {
     pub aero_force_body_n: Vector3<f64>,
     /// Aerodynamic moment about the c.g. in body axes, N·m (6DOF; 0 in 3DOF).
     pub aero_moment_body_nm: Vector3<f64>,
+    /// Autopilot control moment about the c.g. in body axes, N·m (6DOF under an attitude
+    /// command; 0 otherwise).
+    pub control_moment_body_nm: Vector3<f64>,
+    /// Angle between the body axes and the autopilot's reference attitude, rad (0 without an
+    /// attitude command).
+    pub attitude_error_rad: f64,
     /// State transition matrix ∂(r, v)/∂(r₀, v₀), row-major, in phases with variational
     /// equations.
     pub stm: Option<[f64; 36]>,
@@ -102,6 +108,8 @@ impl Sample {
             v_air_body_m_s: Vector3::zeros(),
             aero_force_body_n: Vector3::zeros(),
             aero_moment_body_nm: Vector3::zeros(),
+            control_moment_body_nm: Vector3::zeros(),
+            attitude_error_rad: 0.0,
             stm: None,
         }
     }

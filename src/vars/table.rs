@@ -107,4 +107,8 @@ symbol_table! {
     AeroL => "l_aero_nm", "N·m", "aerodynamic rolling moment about the c.g., body x (6DOF)", |d| d.s.aero_moment_body_nm.x;
     AeroM => "m_aero_nm", "N·m", "aerodynamic pitching moment about the c.g., body y (6DOF)", |d| d.s.aero_moment_body_nm.y;
     AeroN => "n_aero_nm", "N·m", "aerodynamic yawing moment about the c.g., body z (6DOF)", |d| d.s.aero_moment_body_nm.z;
+    ControlL => "l_ctl_nm", "N·m", "autopilot control moment about the c.g., body x (6DOF under an attitude command)", |d| d.s.control_moment_body_nm.x;
+    ControlM => "m_ctl_nm", "N·m", "autopilot control moment about the c.g., body y (6DOF under an attitude command)", |d| d.s.control_moment_body_nm.y;
+    ControlN => "n_ctl_nm", "N·m", "autopilot control moment about the c.g., body z (6DOF under an attitude command)", |d| d.s.control_moment_body_nm.z;
+    AttitudeError => "att_err_deg", "deg", "angle from the body axes to the autopilot's reference attitude (6DOF; 0 without a command)", |d| d.s.attitude_error_rad.to_degrees();
 }

@@ -13,6 +13,7 @@ mod record_rerun;
 mod record_sink;
 mod sequencer;
 mod val_attitude_aero;
+mod val_autopilot;
 mod val_ballistic_sphere;
 mod val_iterate;
 mod val_leo_j2;

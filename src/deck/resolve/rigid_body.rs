@@ -2,9 +2,10 @@
 //! aerodynamic moment coefficients, initial attitude and rates, each checked.
 
 use super::{quantity, Ctx};
-use crate::deck::schema::{QuantityInput, RigidBodyInput};
+use crate::deck::schema::{AutopilotInput, QuantityInput, RigidBodyInput};
 use crate::deck::DeckError;
 use crate::dynamics::rigid_body::euler_321_from_quat;
+use crate::dynamics::six_dof::autopilot::AutopilotConfig;
 use crate::dynamics::six_dof::config::{
     AeroMoments, InertiaModel, InitialRotation, RatesRelativeTo, RigidBodyConfig, INERTIA_TABLE_ARGS,
 };
@@ -23,6 +24,25 @@ fn quat_to_euler(cx: &Ctx, path: &[&str], q: [f64; 4]) -> Result<[f64; 3], DeckE
     }
     let e = euler_321_from_quat(&q);
     Ok([e.yaw_rad, e.pitch_rad, e.roll_rad])
+}
+
+/// The autopilot of vehicle `name`: a positive bandwidth, a positive damping ratio, positive
+/// moment limits.
+fn resolve_autopilot(cx: &Ctx, name: &str, a: &AutopilotInput) -> Result<AutopilotConfig, DeckError> {
+    let path = |k: &'static str| ["vehicle", name, "rigid_body", "autopilot", k];
+    let bandwidth_rad_s =
+        cx.check(&path("bandwidth_rad_s"), a.bandwidth_rad_s, |x| x > 0.0, "must be positive (rad/s)")?;
+    let damping = cx.check(&path("damping"), a.damping.unwrap_or(0.7), |x| x > 0.0, "must be positive")?;
+    let max_moment_body_nm = match a.max_moment_nm {
+        None => None,
+        Some(m) => {
+            for x in m {
+                cx.check(&path("max_moment_nm"), x, |x| x > 0.0, "each axis limit must be positive (N·m)")?;
+            }
+            Some(Vector3::from(m))
+        }
+    };
+    Ok(AutopilotConfig { bandwidth_rad_s, damping, max_moment_body_nm })
 }
 
 /// Resolve and validate the rigid-body data of vehicle `name` (initial mass `mass_kg`,
@@ -116,10 +136,12 @@ pub(super) fn resolve_rigid_body(
             }
         }
     };
+    let autopilot = r.autopilot.as_ref().map(|a| resolve_autopilot(cx, name, a)).transpose()?;
     let cfg = RigidBodyConfig {
         inertia,
         aero,
         initial: InitialRotation { euler_ned_rad, rates_rad_s: rates.into(), rates_relative_to },
+        autopilot,
     };
     let mut at_start = |v: Var| match v {
         Var::Mass => mass_kg,

@@ -1,6 +1,7 @@
 //! The validated rigid-body description of a vehicle: mass properties (constant or tables),
 //! aerodynamic moment coefficients and the initial attitude and body rates.
 
+use super::autopilot::AutopilotConfig;
 use crate::dynamics::rigid_body::{inertia_tensor, InertiaError, MassProperties};
 use crate::vars::Var;
 use crate::vehicle::Quantity;
@@ -128,6 +129,9 @@ pub struct RigidBodyConfig {
     pub aero: AeroMoments,
     /// Initial attitude and rates.
     pub initial: InitialRotation,
+    /// The attitude autopilot that executes guidance attitude commands (`None`: a 6DOF phase
+    /// refuses them).
+    pub autopilot: Option<AutopilotConfig>,
 }
 
 impl RigidBodyConfig {

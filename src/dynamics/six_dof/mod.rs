@@ -17,9 +17,12 @@
 //! phase start and guidance interrupt, so the norm's drift at the integrator's tolerance never
 //! accumulates into the attitude.
 //!
-//! What this is not: a flight-control system (guidance attitude commands act on 3DOF phases;
-//! in a 6DOF phase the attitude follows the moments) nor a flexible or slosh model.
+//! Guidance attitude commands in a 6DOF phase go to the vehicle's [`autopilot`], an ideal
+//! control moment added to the aerodynamic and thrust moments; without one configured the
+//! attitude follows the moments alone. What this is not: a model of actuators (fins, gimbals,
+//! thrusters) nor of flexible or slosh modes.
 
+pub mod autopilot;
 pub mod config;
 
 use super::point_mass::Eval;
@@ -28,6 +31,7 @@ use super::variational::{gravity_gradient, stm_derivative, STM_LEN};
 use super::PointMass3Dof;
 use crate::integrate::OdeSystem;
 use crate::vars::{Sample, Var};
+use autopilot::{attitude_error_body_rad, AttitudeTarget};
 use config::RigidBodyConfig;
 use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
 
@@ -50,6 +54,8 @@ pub struct RigidBody<'a> {
     pub cfg: &'a RigidBodyConfig,
     /// Constant mass properties (when every inertia component is constant).
     fixed: Option<MassProperties>,
+    /// What the autopilot tracks (set by a guidance command; `None`: no control moment).
+    pub target: Option<AttitudeTarget>,
 }
 
 impl<'a> RigidBody<'a> {
@@ -60,7 +66,7 @@ impl<'a> RigidBody<'a> {
         } else {
             None
         };
-        Ok(RigidBody { cfg, fixed })
+        Ok(RigidBody { cfg, fixed, target: None })
     }
 }
 
@@ -138,8 +144,46 @@ impl<'a> Flight<'a> {
             s.aero_force_body_n = m.aero_force_body_n;
             s.aero_moment_body_nm = m.aero_moment_cg_nm;
         }
+        let rb = self.rigid.as_ref().expect("6DOF phase");
+        if let (Some(target), Ok(mp)) = (&rb.target, self.current_mass_properties(rb, t_s, y[MASS], e.mass_flow_kg_s)) {
+            let q = state_attitude(y);
+            s.control_moment_body_nm = self.control_moment(rb, t_s, &q, &omega, &mp);
+            s.attitude_error_rad = attitude_error_body_rad(&q, &target.reference(t_s).0).norm();
+        }
         s.omega_body_rad_s = omega;
         s
+    }
+
+    /// The autopilot's control moment about the c.g., body axes (N·m; zero without a target).
+    #[inline]
+    fn control_moment(
+        &self,
+        rb: &RigidBody,
+        t_s: f64,
+        q: &UnitQuaternion<f64>,
+        omega: &Vector3<f64>,
+        mp: &MassProperties,
+    ) -> Vector3<f64> {
+        match (&rb.cfg.autopilot, &rb.target) {
+            (Some(ap), Some(target)) => ap.control_moment_body_nm(target, t_s, q, omega, mp),
+            _ => Vector3::zeros(),
+        }
+    }
+
+    /// The mass properties at time `t` and mass `mass` (kg) with mass flow `mdot` (kg/s): the
+    /// constant ones, or those of the inertia tables.
+    #[inline]
+    fn current_mass_properties(
+        &self,
+        rb: &RigidBody,
+        t: f64,
+        mass: f64,
+        mdot: f64,
+    ) -> Result<MassProperties, InertiaError> {
+        match &rb.fixed {
+            Some(mp) => Ok(mp.clone()),
+            None => self.mass_properties(rb, t, mass, mdot),
+        }
     }
 
     /// Aerodynamic and thrust moments about the c.g. (`None` outside 6DOF) for state `y`.
@@ -232,17 +276,17 @@ impl OdeSystem for Flight<'_> {
         let omega = state_rates(y);
         let moments = self.moments(t, y, &e).expect("6DOF phase");
         let rb = self.rigid.as_ref().expect("6DOF phase");
-        let w_dot = match &rb.fixed {
-            Some(mp) => angular_acceleration(&omega, &moments.total_cg_nm, mp),
-            None => match self.mass_properties(rb, t, y[MASS], e.mass_flow_kg_s) {
-                Ok(mp) => angular_acceleration(&omega, &moments.total_cg_nm, &mp),
-                Err(err) => {
-                    if self.tr.fault.is_none() {
-                        self.tr.fault = Some(err.into());
-                    }
-                    Vector3::zeros()
+        let w_dot = match self.current_mass_properties(rb, t, y[MASS], e.mass_flow_kg_s) {
+            Ok(mp) => {
+                let control = self.control_moment(rb, t, &q, &omega, &mp);
+                angular_acceleration(&omega, &(moments.total_cg_nm + control), &mp)
+            }
+            Err(err) => {
+                if self.tr.fault.is_none() {
+                    self.tr.fault = Some(err.into());
                 }
-            },
+                Vector3::zeros()
+            }
         };
         let q_raw = [y[QUAT], y[QUAT + 1], y[QUAT + 2], y[QUAT + 3]];
         let mut q_dot = [0.0; 4];

@@ -2,6 +2,7 @@
 //! answer, apply it or the phase's timeout policy.
 
 use super::*;
+use crate::dynamics::six_dof::autopilot::AttitudeTarget;
 
 /// How a guidance command ends a phase: the reason (as criterion text) and the phase to jump to.
 pub(super) type PhaseStop = (Vec<String>, Option<u32>);
@@ -58,6 +59,7 @@ pub(super) fn interrupt(
             Ok(())
         };
     let engines = vehicle.engines.len();
+    let has_autopilot = vehicle.rigid_body.as_ref().is_some_and(|rb| rb.autopilot.is_some());
     let mission = env.mission;
     let outcome: Result<Command, (PhaseEventKind, String)> = match answer {
         // Real-time mode: nothing new arrived; the command in effect stays.
@@ -69,14 +71,17 @@ pub(super) fn interrupt(
             PhaseEventKind::CommandRejected,
             format!("answer carries sequence {} for query {sequence}", c.sequence),
         )),
-        LinkAnswer::Command(c) if phase.six_dof && !matches!(c.attitude, AttitudeCommand::Hold) => Err((
-            PhaseEventKind::CommandRejected,
-            format!(
-                "command {}: phase {} is 6DOF, where the attitude follows the moments; send throttle, \
-                 engine and phase requests with attitude hold",
-                c.sequence, phase.id
-            ),
-        )),
+        LinkAnswer::Command(c) if phase.six_dof && !matches!(c.attitude, AttitudeCommand::Hold) && !has_autopilot => {
+            Err((
+                PhaseEventKind::CommandRejected,
+                format!(
+                    "command {}: phase {} is 6DOF and vehicle {name} has no autopilot \
+                     ([vehicle.{name}.rigid_body.autopilot]), so its attitude follows the moments; send \
+                     throttle, engine and phase requests with attitude hold",
+                    c.sequence, phase.id
+                ),
+            ))
+        }
         LinkAnswer::Command(c) => c
             .validate(engines, |p| mission.phase(p).is_some_and(|q| q.vehicle == phase.vehicle))
             .map_err(|e| (PhaseEventKind::CommandRejected, e.to_string())),
@@ -132,8 +137,18 @@ pub(super) fn interrupt(
     }
 }
 
-/// Apply a validated command to the phase's propulsion and steering; it holds until the next.
+/// Apply a validated command to the phase's propulsion and steering (the autopilot's target
+/// in a 6DOF phase); it holds until the next.
 fn apply_command(c: &Command, d: &Derived, sys: &mut Flight) {
+    if let Some(rb) = sys.rigid.as_mut() {
+        match c.attitude {
+            AttitudeCommand::Hold => {}
+            AttitudeCommand::Quaternion(q) => rb.target = Some(AttitudeTarget::Attitude(q)),
+            AttitudeCommand::BodyRates(w) => {
+                rb.target = Some(AttitudeTarget::Rates { start: d.s.attitude, t0_s: d.s.t_s, omega_body_rad_s: w })
+            }
+        }
+    }
     let Some(p) = sys.tr.prop.as_mut() else { return };
     match c.attitude {
         AttitudeCommand::Hold => {}
