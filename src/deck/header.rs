@@ -135,6 +135,9 @@ pub fn header_print(m: &Mission) -> String {
         let dof = if p.six_dof { "6 (rigid body)" } else { "3 (point mass)" };
         let extra = if p.variational { ", with the variational equations (STM)" } else { "" };
         let _ = writeln!(s, "  degrees of freedom   {dof}{extra}");
+        if p.six_dof && p.gravity_gradient_torque {
+            let _ = writeln!(s, "  gravity gradient     torque of the central body on the rigid body");
+        }
         if p.ablation {
             let _ = writeln!(s, "  ablation             on");
         }

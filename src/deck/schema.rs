@@ -403,6 +403,9 @@ pub struct PhaseInput {
     pub attitude_init: Option<AttitudeInitInput>,
     /// Whether the vehicle's ablation tables act (carries over; default false).
     pub ablation: Option<bool>,
+    /// Whether the central body's gravity-gradient torque acts in 6DOF (carries over; default
+    /// false).
+    pub gravity_gradient_torque: Option<bool>,
 }
 
 /// `guidance = { every_s = 1.0, at_phase_start = true, timeout_s = 5.0, on_timeout = "abort" }`;

@@ -223,6 +223,21 @@ pub fn moment_about_cg(
     moment_ref_body_n_m + (r_ref_body_m - cg_body_m).cross(force_body_n)
 }
 
+/// Gravity-gradient moment about the c.g. (N·m, body axes) on a body of inertia
+/// `inertia_body_kg_m2` at position `r_body_m` from a point mass of gravitational parameter
+/// `mu_m3_s2` (the position in body axes): `M = 3 μ / r⁵ · r × (I r)` (MacCullagh's
+/// approximation, the leading term of the torque; Hughes, *Spacecraft Attitude Dynamics*,
+/// 1986, §8.1).
+pub fn gravity_gradient_moment(
+    mu_m3_s2: f64,
+    r_body_m: &Vector3<f64>,
+    inertia_body_kg_m2: &Matrix3<f64>,
+) -> Vector3<f64> {
+    let r2 = r_body_m.norm_squared();
+    let scale = 3.0 * mu_m3_s2 / (r2 * r2 * r2.sqrt());
+    r_body_m.cross(&(inertia_body_kg_m2 * r_body_m)) * scale
+}
+
 /// Hamilton product `a ⊗ b` of scalar-first quaternions.
 pub fn quat_multiply(a: &[f64; 4], b: &[f64; 4]) -> [f64; 4] {
     [

@@ -579,7 +579,11 @@ fn fly_phase(
         start_t_s: t0,
     });
     let rigid = match (phase.six_dof, &vehicle.rigid_body) {
-        (true, Some(cfg)) => Some(RigidBody::new(cfg, st.mass).map_err(|e| model_err(t0, e.into()))?),
+        (true, Some(cfg)) => {
+            let mut rb = RigidBody::new(cfg, st.mass).map_err(|e| model_err(t0, e.into()))?;
+            rb.gravity_gradient = phase.gravity_gradient_torque;
+            Some(rb)
+        }
         _ => None,
     };
     let mut sys = Flight { tr, rigid, variational_base: None };

@@ -233,4 +233,6 @@ pub struct Phase {
     pub attitude_init: Option<crate::steering::AttitudeInit>,
     /// Whether the vehicle's ablation tables act in this phase.
     pub ablation: bool,
+    /// Whether the central body's gravity-gradient torque acts on the rigid body (6DOF).
+    pub gravity_gradient_torque: bool,
 }

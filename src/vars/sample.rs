@@ -76,6 +76,9 @@ pub struct Sample {
     /// Angle between the body axes and the autopilot's reference attitude, rad (0 without an
     /// attitude command).
     pub attitude_error_rad: f64,
+    /// Gravity-gradient moment of the central body about the c.g. in body axes, N·m (6DOF
+    /// phases with `gravity_gradient_torque`; 0 otherwise).
+    pub gravity_gradient_moment_body_nm: Vector3<f64>,
     /// State transition matrix ∂(r, v)/∂(r₀, v₀), row-major, in phases with variational
     /// equations.
     pub stm: Option<[f64; 36]>,
@@ -110,6 +113,7 @@ impl Sample {
             aero_moment_body_nm: Vector3::zeros(),
             control_moment_body_nm: Vector3::zeros(),
             attitude_error_rad: 0.0,
+            gravity_gradient_moment_body_nm: Vector3::zeros(),
             stm: None,
         }
     }

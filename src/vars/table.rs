@@ -110,5 +110,8 @@ symbol_table! {
     ControlL => "l_ctl_nm", "N·m", "autopilot control moment about the c.g., body x (6DOF under an attitude command)", |d| d.s.control_moment_body_nm.x;
     ControlM => "m_ctl_nm", "N·m", "autopilot control moment about the c.g., body y (6DOF under an attitude command)", |d| d.s.control_moment_body_nm.y;
     ControlN => "n_ctl_nm", "N·m", "autopilot control moment about the c.g., body z (6DOF under an attitude command)", |d| d.s.control_moment_body_nm.z;
+    GravityL => "l_gg_nm", "N·m", "gravity-gradient moment about the c.g., body x (6DOF with gravity_gradient_torque)", |d| d.s.gravity_gradient_moment_body_nm.x;
+    GravityM => "m_gg_nm", "N·m", "gravity-gradient moment about the c.g., body y (6DOF with gravity_gradient_torque)", |d| d.s.gravity_gradient_moment_body_nm.y;
+    GravityN => "n_gg_nm", "N·m", "gravity-gradient moment about the c.g., body z (6DOF with gravity_gradient_torque)", |d| d.s.gravity_gradient_moment_body_nm.z;
     AttitudeError => "att_err_deg", "deg", "angle from the body axes to the autopilot's reference attitude (6DOF; 0 without a command)", |d| d.s.attitude_error_rad.to_degrees();
 }

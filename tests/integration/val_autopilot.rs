@@ -225,21 +225,29 @@ fn six_dof_without_an_autopilot_refuses_attitude_commands() {
 }
 
 /// `launch_configs/spacecraft_slew.toml` does what its comment says: the 120° slew never
-/// exceeds the 0.2 N·m limits and settles below 1e-6 deg by t = 320 s, and the pitch at the
-/// orbit rate commanded at 480 s is tracked to below 1e-9 deg from 700 s on.
+/// exceeds the 0.2 N·m limits and settles below 0.01° by t = 240 s; from 600 s on, under the
+/// gravity-gradient torque, the error is the PD loop's quasi-static `|I⁻¹ M_gg| / ωn²` to 2 %
+/// and the control moment cancels `M_gg` to 5 % (the rest follows the rotating reference).
 #[test]
 fn regress_spacecraft_slew_deck() {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("launch_configs/spacecraft_slew.toml");
     let m = mats::deck::load_file(&path, &[]).expect("deck loads");
+    let cfg = m.vehicles[0].rigid_body.as_ref().expect("rigid body");
+    let inertia = cfg.inertia.tensor(&mut |_| 0.0);
+    let wn = cfg.autopilot.expect("autopilot").bandwidth_rad_s;
     let mut sink = Points::default();
     mats::mission::run(&m, &mut sink).expect("run");
     let at = |t: f64| sink.0.iter().rev().find(|d| (d.s.t_s - t).abs() < 1e-9).expect("print point");
     assert!(sink.0.iter().all(|d| d.s.control_moment_body_nm.abs().max() <= 0.2));
     assert!(sink.0.iter().any(|d| d.s.control_moment_body_nm.abs().max() == 0.2), "the slew saturates");
     assert!(at(30.0).s.attitude_error_rad.to_degrees() > 30.0);
-    assert!(at(320.0).s.attitude_error_rad.to_degrees() < 1e-6, "{}", at(320.0).s.attitude_error_rad);
-    for d in sink.0.iter().filter(|d| d.s.t_s >= 700.0) {
-        assert!(d.s.attitude_error_rad.to_degrees() < 1e-9, "t {}: {} rad", d.s.t_s, d.s.attitude_error_rad);
-        assert!((d.s.omega_body_rad_s - Vector3::new(0.0, -0.0632f64.to_radians(), 0.0)).norm() < 1e-12);
+    assert!(at(240.0).s.attitude_error_rad.to_degrees() < 0.01, "{}", at(240.0).s.attitude_error_rad);
+    for d in sink.0.iter().filter(|d| d.s.t_s >= 600.0) {
+        let gg = d.s.gravity_gradient_moment_body_nm;
+        let quasi_static = (inertia.try_inverse().expect("inertia") * gg).norm() / (wn * wn);
+        let err = d.s.attitude_error_rad;
+        assert!((err - quasi_static).abs() < 0.02 * quasi_static, "t {}: {err} vs {quasi_static} rad", d.s.t_s);
+        let residual = (d.s.control_moment_body_nm + gg).norm();
+        assert!(residual < 0.05 * gg.norm(), "t {}: control leaves {residual} N·m", d.s.t_s);
     }
 }

@@ -55,6 +55,7 @@ pub(super) fn default_phase(vehicle: usize, engines: usize, body: &CentralBody) 
         save: false,
         attitude_init: None,
         ablation: false,
+        gravity_gradient_torque: false,
     }
 }
 
@@ -325,6 +326,9 @@ pub(super) fn supersede(
     }
     if let Some(a) = p.ablation {
         ph.ablation = a;
+    }
+    if let Some(g) = p.gravity_gradient_torque {
+        ph.gravity_gradient_torque = g;
     }
     if let Some(a) = &p.attitude_init {
         ph.attitude_init = Some(resolve_attitude_init(cx, key, a)?);

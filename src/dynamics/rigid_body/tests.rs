@@ -306,3 +306,43 @@ fn err_inertia_validation_says_which_and_numbers() {
     let mut q = [0.0; 4];
     assert!(renormalize_quaternion(&mut q).is_err());
 }
+
+/// The gravity-gradient moment is minus the gradient of MacCullagh's potential
+/// `U = −μ/(2 r³) (tr I − 3 r̂ᵀ I r̂)` with respect to a small rotation of the body (which
+/// turns the position in body axes by the opposite rotation), by a 4th-order central
+/// difference. Tolerance 1e-9 relative to the moment.
+#[test]
+fn gravity_gradient_moment_is_the_potential_gradient() {
+    let mu = 3.986004418e14;
+    let inertia = inertia_tensor(150.0, 120.0, 50.0, 4.0, -7.0, 2.5);
+    let r = Vector3::new(4.1e6, -3.3e6, 4.4e6);
+    let potential = |r_b: &Vector3<f64>| {
+        let d = r_b.norm();
+        let u = r_b / d;
+        -mu / (2.0 * d.powi(3)) * (inertia.trace() - 3.0 * u.dot(&(inertia * u)))
+    };
+    let rotated = |axis: usize, angle: f64| {
+        let mut phi = Vector3::zeros();
+        phi[axis] = -angle;
+        nalgebra::Rotation3::new(phi) * r
+    };
+    let h = 1e-3;
+    let moment = gravity_gradient_moment(mu, &r, &inertia);
+    let mut from_potential = Vector3::zeros();
+    for k in 0..3 {
+        let du = (-potential(&rotated(k, 2.0 * h)) + 8.0 * potential(&rotated(k, h))
+            - 8.0 * potential(&rotated(k, -h))
+            + potential(&rotated(k, -2.0 * h)))
+            / (12.0 * h);
+        from_potential[k] = -du;
+    }
+    let err = (moment - from_potential).norm() / moment.norm();
+    assert!(err < 1e-9, "moment {moment} vs −∇U {from_potential}: {err:e}");
+    // Along a principal axis there is no torque.
+    let principal = gravity_gradient_moment(
+        mu,
+        &Vector3::new(7e6, 0.0, 0.0),
+        &Matrix3::from_diagonal(&Vector3::new(1.0, 2.0, 3.0)),
+    );
+    assert_eq!(principal, Vector3::zeros());
+}

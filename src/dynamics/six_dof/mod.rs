@@ -26,7 +26,7 @@ pub mod autopilot;
 pub mod config;
 
 use super::point_mass::Eval;
-use super::rigid_body::{angular_acceleration, quat_derivative, InertiaError, MassProperties};
+use super::rigid_body::{angular_acceleration, gravity_gradient_moment, quat_derivative, InertiaError, MassProperties};
 use super::variational::{gravity_gradient, stm_derivative, STM_LEN};
 use super::PointMass3Dof;
 use crate::integrate::OdeSystem;
@@ -56,6 +56,8 @@ pub struct RigidBody<'a> {
     fixed: Option<MassProperties>,
     /// What the autopilot tracks (set by a guidance command; `None`: no control moment).
     pub target: Option<AttitudeTarget>,
+    /// Whether the central body's gravity-gradient torque acts.
+    pub gravity_gradient: bool,
 }
 
 impl<'a> RigidBody<'a> {
@@ -66,7 +68,7 @@ impl<'a> RigidBody<'a> {
         } else {
             None
         };
-        Ok(RigidBody { cfg, fixed, target: None })
+        Ok(RigidBody { cfg, fixed, target: None, gravity_gradient: false })
     }
 }
 
@@ -145,10 +147,13 @@ impl<'a> Flight<'a> {
             s.aero_moment_body_nm = m.aero_moment_cg_nm;
         }
         let rb = self.rigid.as_ref().expect("6DOF phase");
-        if let (Some(target), Ok(mp)) = (&rb.target, self.current_mass_properties(rb, t_s, y[MASS], e.mass_flow_kg_s)) {
+        if let Ok(mp) = self.current_mass_properties(rb, t_s, y[MASS], e.mass_flow_kg_s) {
             let q = state_attitude(y);
-            s.control_moment_body_nm = self.control_moment(rb, t_s, &q, &omega, &mp);
-            s.attitude_error_rad = attitude_error_body_rad(&q, &target.reference(t_s).0).norm();
+            s.gravity_gradient_moment_body_nm = self.gravity_gradient(rb, y, &q, &mp);
+            if let Some(target) = &rb.target {
+                s.control_moment_body_nm = self.control_moment(rb, t_s, &q, &omega, &mp);
+                s.attitude_error_rad = attitude_error_body_rad(&q, &target.reference(t_s).0).norm();
+            }
         }
         s.omega_body_rad_s = omega;
         s
@@ -168,6 +173,23 @@ impl<'a> Flight<'a> {
             (Some(ap), Some(target)) => ap.control_moment_body_nm(target, t_s, q, omega, mp),
             _ => Vector3::zeros(),
         }
+    }
+
+    /// The central body's gravity-gradient moment about the c.g., body axes (N·m; zero unless
+    /// the phase turns it on) for state `y` with attitude `q`.
+    #[inline]
+    fn gravity_gradient(
+        &self,
+        rb: &RigidBody,
+        y: &[f64],
+        q: &UnitQuaternion<f64>,
+        mp: &MassProperties,
+    ) -> Vector3<f64> {
+        if !rb.gravity_gradient {
+            return Vector3::zeros();
+        }
+        let r_body = q.inverse() * Vector3::new(y[0], y[1], y[2]);
+        gravity_gradient_moment(self.tr.body.mu_m3_s2, &r_body, mp.inertia_body_kg_m2())
     }
 
     /// The mass properties at time `t` and mass `mass` (kg) with mass flow `mdot` (kg/s): the
@@ -279,7 +301,8 @@ impl OdeSystem for Flight<'_> {
         let w_dot = match self.current_mass_properties(rb, t, y[MASS], e.mass_flow_kg_s) {
             Ok(mp) => {
                 let control = self.control_moment(rb, t, &q, &omega, &mp);
-                angular_acceleration(&omega, &(moments.total_cg_nm + control), &mp)
+                let gravity = self.gravity_gradient(rb, y, &q, &mp);
+                angular_acceleration(&omega, &(moments.total_cg_nm + control + gravity), &mp)
             }
             Err(err) => {
                 if self.tr.fault.is_none() {
