@@ -68,12 +68,13 @@ pub struct BodyState {
 }
 
 /// The attitude state of a print point: the one place the recorder (and the ROS publisher) get
-/// it from: the steering law's attitude and the sensed acceleration of the sample; body rates
-/// are zero until 6DOF lands (3DOF attitude laws carry no rate state).
+/// it from: the attitude (the steering law's in 3DOF, the integrated one in 6DOF), the body
+/// rates (integrated in 6DOF; zero in 3DOF, whose attitude laws carry no rate state) and the
+/// sensed acceleration of the sample.
 pub fn body_state(d: &Derived) -> BodyState {
     BodyState {
         attitude: d.s.attitude,
-        body_rates_rad_s: Vector3::zeros(),
+        body_rates_rad_s: d.s.omega_body_rad_s,
         sensed_accel_body_m_s2: d.s.sensed_accel_body_m_s2,
     }
 }

@@ -102,6 +102,25 @@ def echo(q):
     )
 
 
+def slew(q):
+    """The answer of slew mode (a 6DOF vehicle with an autopilot): the attitude turned 30° and
+    60° about the integration frame's z axis at interrupts 1 and 2, body rates of 6 deg/s
+    about body z at interrupt 3, attitude hold otherwise."""
+    c = m.GuidanceCommand(
+        header=q.header, sequence=q.sequence, attitude_mode=m.ATTITUDE_NONE,
+        attitude=m.Quaternion(x=0.0, y=0.0, z=0.0, w=1.0), body_rates_rad_s=[0.0, 0.0, 0.0],
+        throttle=[], engine_on=[], phase_request=m.PHASE_REQUEST_NONE, jump_to_phase=0,
+    )
+    if q.sequence in (1, 2):
+        half = math.radians(30.0 * q.sequence) / 2.0
+        c.attitude_mode = m.ATTITUDE_QUATERNION
+        c.attitude = m.Quaternion(x=0.0, y=0.0, z=math.sin(half), w=math.cos(half))
+    elif q.sequence == 3:
+        c.attitude_mode = m.ATTITUDE_BODY_RATES
+        c.body_rates_rad_s = [0.0, 0.0, math.radians(6.0)]
+    return c
+
+
 def out_of_range(c):
     """The real answer of garbage mode: one value the engine's validation must refuse."""
     k = c.sequence % 5
@@ -133,7 +152,7 @@ def main():
     ap.add_argument("--domain", type=int, required=True)
     ap.add_argument("--namespace", default="/mats")
     ap.add_argument("--vehicle", default="probe")
-    ap.add_argument("--mode", choices=["echo", "slow", "silent", "die", "garbage"], default="echo")
+    ap.add_argument("--mode", choices=["echo", "slow", "silent", "die", "garbage", "slew"], default="echo")
     ap.add_argument("--delay-s", type=float, default=0.3)
     ap.add_argument("--answers", type=int, default=3)
     ap.add_argument("--death", choices=["graceful", "kill"], default="graceful")
@@ -201,7 +220,7 @@ def main():
             handshake = q.interrupt == m.HANDSHAKE
             if a.mode == "silent" and not handshake:
                 continue
-            c = echo(q)
+            c = slew(q) if a.mode == "slew" else echo(q)
             if a.mode == "slow" and not handshake:
                 time.sleep(a.delay_s)
             if a.mode == "garbage" and not handshake:

@@ -29,6 +29,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 MATS = os.environ.get("MATS_BIN", os.path.join(ROOT, "target", "debug", "mats"))
 DECK = os.path.join(HERE, "decks", "ros_guided.toml")
+DECK_6DOF = os.path.join(HERE, "decks", "ros_six_dof.toml")
 sys.path.insert(0, HERE)
 from test_ros_interop import NETNS  # noqa: E402
 
@@ -49,13 +50,13 @@ def closed_form(throttles):
     return v, m
 
 
-def cli(domain, peer, *extra, peer_late_s=None, out=None):
+def cli(domain, peer, *extra, peer_late_s=None, out=None, deck=DECK):
     """Runs `mats run DECK --ros` against ros_peer.py; returns the scenario JSON plus the run's
     outputs (summary.json when written, trajectory.csv text, the recording's messages)."""
     if not os.path.exists(MATS):
         pytest.fail(f"{MATS} missing: run `cargo build --bin mats` (or set MATS_BIN)")
     out = out or tempfile.mkdtemp(prefix="mats_ros_cli_")
-    engine = [MATS, "run", DECK, "--out", out, "--quiet", "--ros", "--ros-loopback", "--ros-domain", str(domain),
+    engine = [MATS, "run", deck, "--out", out, "--quiet", "--ros", "--ros-loopback", "--ros-domain", str(domain),
               *extra]
     cmd = [sys.executable, os.path.join(HERE, "ros_scenario.py"), "--engine", json.dumps(engine),
            "--peer", json.dumps(["--domain", str(domain), *peer]), "--timeout-s", "90"]
@@ -90,13 +91,13 @@ def ns(stamp):
     return stamp[0] * 10**9 + stamp[1]
 
 
-def offline_csv(extra_toml=""):
+def offline_csv(extra_toml="", deck=DECK):
     """trajectory.csv of `mats run` without ROS, optionally with extra deck text."""
     with tempfile.TemporaryDirectory() as tmp:
-        deck = os.path.join(tmp, "offline.toml")
-        with open(deck, "w") as f:
-            f.write(open(DECK).read() + extra_toml)
-        subprocess.run([MATS, "run", deck, "--out", tmp, "--quiet", "--no-record"], check=True, capture_output=True)
+        offline = os.path.join(tmp, "offline.toml")
+        with open(offline, "w") as f:
+            f.write(open(deck).read() + extra_toml)
+        subprocess.run([MATS, "run", offline, "--out", tmp, "--quiet", "--no-record"], check=True, capture_output=True)
         return open(os.path.join(tmp, "trajectory.csv")).read()
 
 
@@ -185,6 +186,35 @@ def test_cli_same_answers_give_identical_trajectories(echo_run):
         script += (f"\n[[command]]\nsequence = {c['sequence']}\nattitude_quat = {json.dumps(c['attitude'])}\n"
                    f"throttle = {json.dumps(c['throttle'])}\nengines_on = {json.dumps(c['engine_on']).lower()}\n")
     assert offline_csv(script) == echo_run["csv"]
+
+
+def test_cli_six_dof_autopilot_executes_commands():
+    """A 6DOF rigid body steered over ROS 2: the peer's quaternion and body-rate commands are
+    accepted and executed by the vehicle's autopilot (the recorded body rates converge to the
+    commanded 6 deg/s about body z), and the deck's offline command script with the same
+    answers gives a byte-identical trajectory."""
+    r = cli(28, ["--mode", "slew", "--vehicle", "body"], deck=DECK_6DOF)
+    assert r["engine_rc"] == 0, r["engine_stderr"]
+    assert not [e for e in r["summary"]["events"] if e["kind"] == "command_rejected"]
+    states = [msg for topic, _, msg in r["bag"] if topic == "/mats/body/state"]
+    assert states, "no recorded state"
+    w = states[-1].body_rates_rad_s
+    # 12 s after the rate command, the transient is down to e^(-ζ ωn 12) ≈ 5e-8 of the rate.
+    rate = math.radians(6.0)
+    assert abs(w[0]) < 1e-8 and abs(w[1]) < 1e-8 and abs(w[2] - rate) < 1e-8, w
+    script = ""
+    for c in (x["msg"] for x in peer(r, "sent_command")):
+        if c["sequence"] == 0:
+            continue
+        if c["attitude_mode"] == 1:
+            script += f"\n[[command]]\nsequence = {c['sequence']}\nattitude_quat = {json.dumps(c['attitude'])}\n"
+        elif c["attitude_mode"] == 2:
+            # The deck takes deg/s: the peer sent radians(6.0), which the engine's 6.0.to_radians()
+            # reproduces bit for bit.
+            assert c["body_rates_rad_s"] == [0.0, 0.0, math.radians(6.0)], c
+            script += f"\n[[command]]\nsequence = {c['sequence']}\nbody_rates_deg_s = [0.0, 0.0, 6.0]\n"
+    assert script.count("[[command]]") == 3, script
+    assert offline_csv(script, deck=DECK_6DOF) == r["csv"]
 
 
 EXPECTED_ERROR = {1: "throttle 1.5", 2: "attitude is not finite", 3: "norm 2", 4: "body rate 1000", 0: "unknown phase 99"}
