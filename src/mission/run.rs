@@ -401,6 +401,7 @@ fn fly(
         let [w, x, y, z] = s.attitude_wxyz;
         st.attitude = UnitQuaternion::new_unchecked(nalgebra::Quaternion::new(w, x, y, z));
         st.omega_body_rad_s = Vector3::from(s.omega_body_rad_s);
+        st.stm = s.stm.as_deref().and_then(|phi| phi.try_into().ok());
     }
     let mut phase_id = vehicle.first_phase;
     let mut changes = 0u32;

@@ -1,7 +1,10 @@
 //! Save and restore: a vehicle's state at the end of a phase, written as JSON by a phase with
 //! `save = true` and read back as an initial state (`initial.restore = { file = … }`), so a
-//! long mission can be continued from a saved point. f64 values round-trip exactly through
-//! the JSON text, so a restored run continues bit for bit.
+//! long mission can be continued from a saved point. The state transition matrix of a
+//! variational phase travels with it, so a restored variational phase continues Φ. f64
+//! values round-trip exactly through the JSON text (shortest-representation output, and
+//! `serde_json`'s `float_roundtrip` parsing: the default parser can be one ulp off), so a
+//! restored run continues bit for bit.
 
 use super::run::PhaseEndState;
 use super::Mission;
@@ -57,6 +60,10 @@ pub struct Snapshot {
     pub attitude_wxyz: [f64; 4],
     /// Body rates relative to inertial space, body axes, rad/s.
     pub omega_body_rad_s: [f64; 3],
+    /// State transition matrix ∂(r, v)/∂(r₀, v₀) since the start of the variational phases,
+    /// row-major 6 × 6, when the phase integrated it (absent otherwise).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stm: Option<Vec<f64>>,
 }
 
 impl Snapshot {
@@ -77,6 +84,7 @@ impl Snapshot {
             propellant_kg: s.propellant_kg,
             attitude_wxyz: [q.w, q.i, q.j, q.k],
             omega_body_rad_s: s.omega_body_rad_s.into(),
+            stm: s.stm.map(|phi| phi.to_vec()),
         }
     }
 

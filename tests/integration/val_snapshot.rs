@@ -85,3 +85,36 @@ fn err_snapshot_from_another_epoch_is_rejected() {
     let Err(e) = mats::deck::load_str_in(&text, "save.toml", &[], None) else { panic!("accepted") };
     assert!(format!("{e:#}").contains("save_r_10.json"), "{e:#}");
 }
+
+/// The state transition matrix travels with the snapshot: a variational coast saved at its
+/// end and continued by a restored variational phase gives the same Φ(t, t₀) bit for bit as
+/// the run flown in one go (Φ composes across the save).
+#[test]
+fn val_restored_run_continues_the_state_transition_matrix() {
+    let deck = DECK
+        .replace("engines_on = true", "engines_on = false")
+        .replace("save = true", "save = true\nvariational = true");
+    let full = mats::deck::load_str(&deck, "save.toml", &[]).expect("deck");
+    let mut sink = Points::default();
+    let summary = mats::mission::run(&full, &mut sink).expect("runs");
+    let snap = &saved(&full, &summary.phase_ends)[0];
+    assert!(snap.stm.as_ref().is_some_and(|phi| phi.len() == 36), "the snapshot holds Φ");
+    let dir = tempfile::tempdir().unwrap();
+    snap.write(&dir.path().join(snap.file_name())).unwrap();
+    let set = [
+        "vehicle.r.initial={ restore = { file = \"save_r_10.json\" } }".to_string(),
+        "vehicle.r.first_phase=20".into(),
+    ];
+    let text = mats::deck::overrides::apply(&deck, &set).unwrap();
+    let restored = mats::deck::load_str_in(&text, "save.toml", &[], Some(dir.path())).expect("restore deck");
+    let mut sink2 = Points::default();
+    mats::mission::run(&restored, &mut sink2).expect("runs");
+    let (a, b) = (sink.0.last().expect("points"), sink2.0.last().expect("points"));
+    assert_eq!(a.s.t_s, b.s.t_s);
+    let (phi_a, phi_b) = (a.s.stm.expect("Φ in one go"), b.s.stm.expect("Φ restored"));
+    assert_eq!(phi_a, phi_b, "restored Φ differs");
+    // And Φ is far from the identity a restart of the variational equations would give.
+    let identity = mats::dynamics::variational::identity();
+    let distance = phi_a.iter().zip(identity).map(|(a, i)| (a - i).abs()).fold(0.0, f64::max);
+    assert!(distance > 1000.0, "Φ − I is only {distance}");
+}

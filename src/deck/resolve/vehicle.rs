@@ -240,6 +240,18 @@ pub(super) fn resolve_initial(
             if !(state.copied().all(f64::is_finite) && snap.t_s.is_finite() && snap.mass_kg > 0.0) {
                 return Err(cx.invalid(&path, format!("{}: non-finite state or non-positive mass", file.display())));
             }
+            if let Some(phi) = &snap.stm {
+                if phi.len() != 36 || !phi.iter().all(|x| x.is_finite()) {
+                    return Err(cx.invalid(
+                        &path,
+                        format!(
+                            "{}: `stm` must be 36 finite numbers (6 × 6, row-major), got {}",
+                            file.display(),
+                            phi.len()
+                        ),
+                    ));
+                }
+            }
             InitialState::Restore(Box::new(snap))
         }
         InitialInput::FromVehicle(f) => {
