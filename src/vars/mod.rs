@@ -7,6 +7,7 @@
 //! This module does not integrate anything and knows nothing of phases.
 
 pub mod elements;
+pub mod impact;
 pub mod sample;
 mod table;
 

@@ -2,6 +2,7 @@
 //! from it once (geodetic position, Earth-relative velocity, osculating elements).
 
 use super::elements::{self, Elements};
+use super::impact::{ImpactModel, ImpactPoint};
 use crate::body::CentralBody;
 use crate::dynamics::rigid_body::{euler_321_from_dcm, Euler321};
 use crate::frame::geodetic::{body_fixed_to_geodetic, Geodetic};
@@ -171,6 +172,8 @@ pub struct Derived {
     pub euler_ned: Euler321,
     /// Body angular velocity relative to the rotating central body, body axes, rad/s.
     pub omega_body_wrt_body_rad_s: Vector3<f64>,
+    /// The central body's gravity, surface and rotation, for the impact prediction.
+    pub impact_model: ImpactModel,
 }
 
 impl Derived {
@@ -225,7 +228,14 @@ impl Derived {
             h_m2_s: r.cross(&v).norm(),
             euler_ned,
             omega_body_wrt_body_rad_s,
+            impact_model: ImpactModel { mu_m3_s2: mu, ellipsoid: body.ellipsoid, rotation: body.rotation },
         }
+    }
+
+    /// The vacuum impact point of the current state on the central body's ellipsoid (`None`
+    /// when the conic does not reach the surface).
+    pub fn impact(&self) -> Option<ImpactPoint> {
+        self.impact_model.predict(self.s.t_s, &self.s.r_m, &self.s.v_m_s)
     }
 }
 

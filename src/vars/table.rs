@@ -113,5 +113,8 @@ symbol_table! {
     GravityL => "l_gg_nm", "N·m", "gravity-gradient moment about the c.g., body x (6DOF with gravity_gradient_torque)", |d| d.s.gravity_gradient_moment_body_nm.x;
     GravityM => "m_gg_nm", "N·m", "gravity-gradient moment about the c.g., body y (6DOF with gravity_gradient_torque)", |d| d.s.gravity_gradient_moment_body_nm.y;
     GravityN => "n_gg_nm", "N·m", "gravity-gradient moment about the c.g., body z (6DOF with gravity_gradient_torque)", |d| d.s.gravity_gradient_moment_body_nm.z;
+    ImpactLat => "iip_lat_deg", "deg", "geodetic latitude of the vacuum impact point (point-mass conic to the ellipsoid; NaN if none)", |d| d.impact().map_or(f64::NAN, |p| p.lat_rad.to_degrees());
+    ImpactLon => "iip_lon_deg", "deg", "longitude of the vacuum impact point, with the body's rotation during the fall (NaN if none)", |d| d.impact().map_or(f64::NAN, |p| p.lon_rad.to_degrees());
+    ImpactTime => "iip_time_s", "s", "time from now to the vacuum impact (NaN if the conic does not reach the surface)", |d| d.impact().map_or(f64::NAN, |p| p.time_to_impact_s);
     AttitudeError => "att_err_deg", "deg", "angle from the body axes to the autopilot's reference attitude (6DOF; 0 without a command)", |d| d.s.attitude_error_rad.to_degrees();
 }

@@ -16,6 +16,7 @@ mod val_attitude_aero;
 mod val_autopilot;
 mod val_ballistic_sphere;
 mod val_gravity_gradient;
+mod val_impact;
 mod val_iterate;
 mod val_leo_j2;
 mod val_leo_sh12;
