@@ -213,6 +213,10 @@ fn run(args: &RunArgs, stop: &Arc<AtomicBool>) -> Result<()> {
         true => Some(mats::output::StmCsv::new(create("stm.csv")?)?),
         false => None,
     };
+    let mut stations = match mission.stations.is_empty() {
+        false => Some(mats::output::StationsCsv::new(create("stations.csv")?, &mission.stations, &mission.body)?),
+        true => None,
+    };
     let record_path = (!args.no_record).then(|| args.record.clone().unwrap_or_else(|| dir.join("run.mcap")));
     let mut recorder = match &record_path {
         Some(path) => {
@@ -236,6 +240,9 @@ fn run(args: &RunArgs, stop: &Arc<AtomicBool>) -> Result<()> {
         fan.push(&mut csv);
         fan.push(&mut print);
         if let Some(s) = stm.as_mut() {
+            fan.push(s);
+        }
+        if let Some(s) = stations.as_mut() {
             fan.push(s);
         }
         if let Some(r) = recorder.as_mut() {

@@ -129,6 +129,18 @@ pub fn header_print(m: &Mission) -> String {
             let _ = writeln!(s, "  ablation             tables (in phases with ablation on)");
         }
     }
+    for st in &m.stations {
+        let g = &st.geodetic;
+        let _ = writeln!(
+            s,
+            "\nStation `{}`\n  position             lat {} deg, lon {} deg, alt {} m; sees above {} deg",
+            st.name,
+            g.lat_rad.to_degrees(),
+            g.lon_rad.to_degrees(),
+            g.alt_m,
+            st.min_elevation_rad.to_degrees()
+        );
+    }
     for p in &m.phases {
         let _ = writeln!(s, "\nPhase {} (vehicle `{}`)", p.id, m.vehicles[p.vehicle].name);
         let _ = writeln!(s, "  integrator           {}", p.method);

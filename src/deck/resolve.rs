@@ -211,6 +211,7 @@ pub fn resolve(
         }
     }
     let output = resolve_output(&cx, input.output.as_ref())?;
+    let stations = resolve_stations(&cx, &input.station, &body)?;
     let iterate =
         input.iterate.as_ref().map(|it| iterate::resolve_iterate(&cx, it, &phases, &vehicle_names)).transpose()?;
     Ok(Mission {
@@ -227,6 +228,7 @@ pub fn resolve(
         overrides: Vec::new(),
         commands: resolve_commands(&cx, &input.command)?,
         iterate,
+        stations,
         spk_path: input.ephemeris.as_ref().and_then(|e| e.spk.as_ref()).map(|p| {
             let p = std::path::PathBuf::from(p);
             match base_dir {
@@ -235,6 +237,38 @@ pub fn resolve(
             }
         }),
     })
+}
+
+/// `[station.NAME]` tables → stations on `body`: latitude in [−90, 90]°, longitude in
+/// [−360, 360]°, height −500 m to 10 km, minimum elevation in [−90, 90]°.
+fn resolve_stations(
+    cx: &Ctx,
+    input: &std::collections::BTreeMap<String, crate::deck::schema::StationInput>,
+    body: &crate::body::CentralBody,
+) -> Result<Vec<crate::vars::radar::Station>, DeckError> {
+    let mut out = Vec::with_capacity(input.len());
+    for (name, s) in input {
+        let path = |k: &'static str| ["station", name.as_str(), k];
+        let lat = cx.check(&path("lat_deg"), s.lat_deg, |x| (-90.0..=90.0).contains(&x), "is outside [−90, 90] deg")?;
+        let lon =
+            cx.check(&path("lon_deg"), s.lon_deg, |x| (-360.0..=360.0).contains(&x), "is outside [−360, 360] deg")?;
+        let alt = cx.check(
+            &path("alt_m"),
+            s.alt_m.unwrap_or(0.0),
+            |x| (-500.0..=10_000.0).contains(&x),
+            "is not a plausible station height (−500 m to 10 km)",
+        )?;
+        let min_el = cx.check(
+            &path("min_elevation_deg"),
+            s.min_elevation_deg.unwrap_or(0.0),
+            |x| (-90.0..=90.0).contains(&x),
+            "is outside [−90, 90] deg",
+        )?;
+        let geodetic =
+            crate::frame::geodetic::Geodetic { lat_rad: lat.to_radians(), lon_rad: lon.to_radians(), alt_m: alt };
+        out.push(crate::vars::radar::Station::new(name, geodetic, min_el.to_radians(), body));
+    }
+    Ok(out)
 }
 
 fn resolve_body(

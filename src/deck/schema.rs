@@ -24,6 +24,21 @@ pub struct DeckInput {
     /// The targeting iterator or extremum search.
     #[serde(default)]
     pub iterate: Option<IterateInput>,
+    /// Tracking stations on the central body (radar observations in `stations.csv`).
+    #[serde(default)]
+    pub station: BTreeMap<String, StationInput>,
+}
+
+/// `[station.NAME]`: a tracking station at a geodetic position on the central body.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StationInput {
+    pub lat_deg: f64,
+    pub lon_deg: f64,
+    /// Height above the ellipsoid, m (default 0).
+    pub alt_m: Option<f64>,
+    /// Lowest elevation at which the station sees the vehicle, deg (default 0).
+    pub min_elevation_deg: Option<f64>,
 }
 
 /// `[iterate]`: vary deck inputs to meet goals (Newton–Raphson) or to maximise or minimise

@@ -9,7 +9,7 @@ use crate::body::Ellipsoid;
 use nalgebra::Vector3;
 
 /// Geodetic coordinates relative to an ellipsoid.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Geodetic {
     /// Geodetic latitude, rad (positive north).
     pub lat_rad: f64,

@@ -144,6 +144,8 @@ pub struct Mission {
     /// The targeting iterator or extremum search of the deck's `[iterate]` section.
     #[serde(skip)]
     pub iterate: Option<crate::iterate::IterateConfig>,
+    /// Tracking stations whose radar observations go to `stations.csv`.
+    pub stations: Vec<crate::vars::radar::Station>,
 }
 
 impl Mission {

@@ -1,14 +1,17 @@
-//! Output sinks: `trajectory.csv`, the fixed-width text print, and `summary.json` (the
-//! contract in ARCHITECTURE.md). Sinks receive print points and phase events from the run
-//! loop; they do not compute anything the symbol table cannot.
+//! Output sinks: `trajectory.csv`, the fixed-width text print, `stm.csv`, `stations.csv` and
+//! `summary.json` (the contract in ARCHITECTURE.md). Sinks receive print points and phase
+//! events from the run loop; beyond the symbol table they compute only the radar
+//! observations of `stations.csv`.
 
 mod csv;
 mod print;
+mod stations;
 mod stm;
 mod summary;
 
 pub use self::csv::CsvSink;
 pub use print::TextPrint;
+pub use stations::StationsCsv;
 pub use stm::StmCsv;
 pub use summary::{write_summary, write_summary_with};
 

@@ -8,6 +8,7 @@
 
 pub mod elements;
 pub mod impact;
+pub mod radar;
 pub mod sample;
 mod table;
 

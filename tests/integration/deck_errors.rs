@@ -110,3 +110,12 @@ proptest! {
         let _ = load_str(&text, "fuzz.toml", &[]);
     }
 }
+
+#[test]
+fn station_typo_and_impossible_latitude() {
+    let with_station = format!("{GOOD}\n[station.radar]\nlat_dg = 28.5\nlon_deg = -80.6\n");
+    let msg = err(&with_station).to_string();
+    assert!(msg.contains("unknown key `lat_dg` in [station.radar]; did you mean `lat_deg`?"), "{msg}");
+    let msg = err(&with_station.replace("lat_dg = 28.5", "lat_deg = 128.5")).to_string();
+    assert!(msg.contains("station.radar.lat_deg: value 128.5 is outside [−90, 90] deg"), "{msg}");
+}
