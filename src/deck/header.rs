@@ -205,6 +205,13 @@ pub fn header_print(m: &Mission) -> String {
             if p.forces.corotating_atmosphere { ", co-rotating" } else { ", inertial" }
         );
         let _ = writeln!(s, "  drag                 {}", if p.forces.drag { "on" } else { "off" });
+        if let Some(sp) = p.special {
+            let _ = writeln!(
+                s,
+                "  special series       phases {}..={} from this phase's end, then its state is restored",
+                sp.first, sp.through
+            );
+        }
         if let Some(r) = p.repeat {
             let _ = writeln!(s, "  repeat               phases {}..={} x {}", p.id, r.through, r.count);
         }

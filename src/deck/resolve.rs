@@ -18,7 +18,7 @@ use crate::integrate::{Method, StepControl};
 use crate::mission::{InitialState, IntegrationFrame, Mission, OutputConfig, Vehicle};
 use crate::phase::{
     AltitudeTable, AtmosphereConfig, AtmosphereTables, Criterion, CrossOp, ForceConfig, GravityConfig, MassChange,
-    Phase, Repeat, SrpConfig, WindConfig,
+    Phase, Repeat, Special, SrpConfig, WindConfig,
 };
 use crate::vars::elements::Elements;
 use crate::vars::{suggest, Var};

@@ -395,6 +395,8 @@ pub struct PhaseInput {
     pub set_propellant_kg: Option<f64>,
     pub next: Option<u32>,
     pub repeat: Option<RepeatInput>,
+    /// A special phase series flown from this phase's end state before the mission goes on.
+    pub special: Option<SpecialInput>,
     pub event_tol_s: Option<f64>,
     pub max_check_interval_s: Option<f64>,
     pub gravity: Option<GravityInput>,
@@ -473,6 +475,15 @@ pub struct CriterionInput {
 #[serde(deny_unknown_fields)]
 pub struct RepeatInput {
     pub count: u32,
+    pub through: Option<u32>,
+}
+
+/// `special = { first = 100, through = 120 }`: when this phase ends, fly phases `first` ..=
+/// `through` (default `first`) from its end state, then restore that state and go on.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SpecialInput {
+    pub first: u32,
     pub through: Option<u32>,
 }
 

@@ -338,6 +338,7 @@ fn flight_order(mission: &Mission) -> Vec<usize> {
 }
 
 /// A vehicle's state between phases.
+#[derive(Clone)]
 struct FlightState {
     /// Time since T = 0, s.
     t: f64,
@@ -357,6 +358,15 @@ struct FlightState {
     launch: LaunchFrame,
     /// Everything derived at the end of the last phase flown.
     end: Option<Derived>,
+}
+
+/// A special series in flight: the state and repeat frames preserved when phase `trigger`
+/// ended, restored when phase `through` ends.
+struct SpecialFrame {
+    trigger: u32,
+    through: u32,
+    saved: FlightState,
+    repeats: Vec<RepeatFrame>,
 }
 
 struct RepeatFrame {
@@ -406,6 +416,7 @@ fn fly(
     let mut phase_id = vehicle.first_phase;
     let mut changes = 0u32;
     let mut repeats: Vec<RepeatFrame> = Vec::new();
+    let mut specials: Vec<SpecialFrame> = Vec::new();
     let emit = |sink: &mut dyn Sink, summary: &mut RunSummary, ev: PhaseEventRecord| -> Result<(), RunError> {
         sink.event(&ev)?;
         summary.events.push(ev);
@@ -467,16 +478,31 @@ fn fly(
             summary.phase_ends.push(PhaseEndState { vehicle: vi, phase: phase.id, d });
         }
         let text = ended.join("; ");
-        let next = match jump {
-            Some(j) => Some(j),
-            None => next_phase(phase, &mut repeats),
+        // Before a special series' return restores an earlier state.
+        let t_end = st.t;
+        let (next, detail) = match (jump, phase.special) {
+            (Some(j), _) => (Some(j), format!("next phase {j}")),
+            (None, Some(s)) => {
+                let saved = st.clone();
+                specials.push(SpecialFrame {
+                    trigger: phase.id,
+                    through: s.through,
+                    saved,
+                    repeats: std::mem::take(&mut repeats),
+                });
+                (
+                    Some(s.first),
+                    format!("next phase {} (special series {}..={} from this state)", s.first, s.first, s.through),
+                )
+            }
+            (None, None) => successor(mission, phase.id, &mut st, &mut repeats, &mut specials),
         };
-        let detail = next.map(|n| format!("next phase {n}"));
+        let detail = next.map(|_| detail);
         emit(
             sink,
             summary,
             PhaseEventRecord {
-                t_s: st.t,
+                t_s: t_end,
                 vehicle: name.into(),
                 phase: phase.id,
                 kind: PhaseEventKind::PhaseEnd,
@@ -514,6 +540,33 @@ fn fly(
         }
         phase_id = next;
     }
+}
+
+/// The phase after phase `ended` (and the event detail saying so), honouring repeat series
+/// and returning from special series: when `ended` closes the innermost special series, the
+/// state preserved at its start is restored into `st` and the successor is that of the phase
+/// that started the series (which may close an outer series in turn).
+fn successor(
+    mission: &Mission,
+    mut ended: u32,
+    st: &mut FlightState,
+    repeats: &mut Vec<RepeatFrame>,
+    specials: &mut Vec<SpecialFrame>,
+) -> (Option<u32>, String) {
+    let mut restored = String::new();
+    while let Some(frame) = specials.pop_if(|f| f.through == ended) {
+        *st = frame.saved;
+        *repeats = frame.repeats;
+        ended = frame.trigger;
+        restored = format!("; special series done, state of phase {ended} at t = {} s restored", st.t);
+    }
+    let phase = mission.phase(ended).expect("phase ids are validated at load");
+    let next = next_phase(phase, repeats);
+    let text = match next {
+        Some(n) => format!("next phase {n}{restored}"),
+        None => format!("end{restored}"),
+    };
+    (next, text)
 }
 
 /// The phase after `phase`, honouring repeat series.

@@ -149,6 +149,18 @@ pub struct Repeat {
     pub through: u32,
 }
 
+/// A special phase series (the paper's adjunct series): when the declaring phase ends, its end
+/// state is preserved, phases `first` ..= `through` of the same vehicle are flown from it (in
+/// their own sequence), and then the preserved state is restored and the declaring phase's
+/// successor flies as if the series had not happened. Series may nest.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub struct Special {
+    /// Id of the first phase of the series.
+    pub first: u32,
+    /// Id of the last phase of the series; the state is restored when it ends.
+    pub through: u32,
+}
+
 /// Engines and throttles of a phase (one entry per engine of the vehicle).
 #[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct PropulsionConfig {
@@ -213,6 +225,8 @@ pub struct Phase {
     pub max_check_interval_s: f64,
     /// Repeat series starting at this phase.
     pub repeat: Option<Repeat>,
+    /// Special series flown from this phase's end state.
+    pub special: Option<Special>,
     /// Engines on/off and throttles.
     pub propulsion: PropulsionConfig,
     /// The attitude law.

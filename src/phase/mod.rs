@@ -11,6 +11,6 @@ pub mod locate;
 
 pub use config::{
     AltitudeTable, AtmosphereConfig, AtmosphereTables, ForceConfig, GravityConfig, GuidanceConfig, MassChange, Phase,
-    PropulsionConfig, Repeat, SrpConfig, WindConfig, WindTables,
+    PropulsionConfig, Repeat, Special, SrpConfig, WindConfig, WindTables,
 };
 pub use criterion::{Criterion, CrossOp};

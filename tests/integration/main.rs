@@ -12,6 +12,7 @@ mod record_cli;
 mod record_rerun;
 mod record_sink;
 mod sequencer;
+mod special_series;
 mod val_attitude_aero;
 mod val_autopilot;
 mod val_ballistic_sphere;

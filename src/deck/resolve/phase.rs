@@ -46,6 +46,7 @@ pub(super) fn default_phase(vehicle: usize, engines: usize, body: &CentralBody) 
         event_tol_s: 1e-9,
         max_check_interval_s: 60.0,
         repeat: None,
+        special: None,
         propulsion: crate::phase::PropulsionConfig { engines_on: vec![false; engines], throttle: vec![1.0; engines] },
         steering: crate::steering::Steering::LaunchVertical,
         steering_text: "launch_vertical".into(),
@@ -57,6 +58,39 @@ pub(super) fn default_phase(vehicle: usize, engines: usize, body: &CentralBody) 
         ablation: false,
         gravity_gradient_torque: false,
     }
+}
+
+/// The special series blocks `first ..= through` the phases declare: each with `first ≤
+/// through`, none containing its own declaring phase, no two overlapping.
+fn special_series_blocks(cx: &Ctx, ids: &[(u32, &str, &PhaseInput)]) -> Result<Vec<Special>, DeckError> {
+    let mut blocks: Vec<Special> = Vec::new();
+    for &(id, key, p) in ids {
+        let Some(s) = &p.special else { continue };
+        let block = Special { first: s.first, through: s.through.unwrap_or(s.first) };
+        let path = ["phase", key, "special"];
+        if block.through < block.first {
+            return Err(
+                cx.invalid(&path, format!("series end {} is before its first phase {}", block.through, block.first))
+            );
+        }
+        if (block.first..=block.through).contains(&id) {
+            return Err(cx.invalid(&path, format!("phase {id} cannot start a special series that contains it")));
+        }
+        let overlaps = |b: &Special| block.first <= b.through && b.first <= block.through && *b != block;
+        if let Some(b) = blocks.iter().find(|b| overlaps(b)) {
+            return Err(cx.invalid(
+                &path,
+                format!(
+                    "special series {}..={} overlaps series {}..={}; series are disjoint blocks of phase ids",
+                    block.first, block.through, b.first, b.through
+                ),
+            ));
+        }
+        if !blocks.contains(&block) {
+            blocks.push(block);
+        }
+    }
+    Ok(blocks)
 }
 
 pub(super) fn resolve_phases(
@@ -77,7 +111,11 @@ pub(super) fn resolve_phases(
     if ids.is_empty() {
         return Err(cx.invalid(&["phase"], "the deck defines no phase"));
     }
+    let series = special_series_blocks(cx, &ids)?;
+    let in_series = |id: u32| series.iter().find(|s| (s.first..=s.through).contains(&id)).copied();
+    // Main phases supersede main phases; a series phase supersedes the phase before it by id.
     let mut last_of_vehicle: Vec<Option<Phase>> = vec![None; vehicles.len()];
+    let mut last_any_of_vehicle: Vec<Option<Phase>> = vec![None; vehicles.len()];
     let mut last_vehicle: Option<usize> = None;
     let mut out: Vec<Phase> = Vec::with_capacity(ids.len());
     for &(id, key, p) in &ids {
@@ -94,13 +132,14 @@ pub(super) fn resolve_phases(
             })?,
         };
         last_vehicle = Some(vehicle);
-        let mut ph =
-            last_of_vehicle[vehicle].clone().unwrap_or_else(|| default_phase(vehicle, engine_counts[vehicle], body));
+        let base = if in_series(id).is_some() { &last_any_of_vehicle } else { &last_of_vehicle };
+        let mut ph = base[vehicle].clone().unwrap_or_else(|| default_phase(vehicle, engine_counts[vehicle], body));
         ph.id = id;
         ph.mass_change = None;
         ph.set_propellant_kg = None;
         ph.next = None;
         ph.repeat = None;
+        ph.special = None;
         ph.attitude_init = None;
         supersede(cx, key, p, &mut ph, body)?;
         if ph.criteria.is_empty() && !ph.propulsion.any_on() {
@@ -123,7 +162,11 @@ pub(super) fn resolve_phases(
             }
             ph.repeat = Some(Repeat { count: r.count, through });
         }
-        last_of_vehicle[vehicle] = Some(ph.clone());
+        ph.special = p.special.as_ref().map(|s| Special { first: s.first, through: s.through.unwrap_or(s.first) });
+        if in_series(id).is_none() {
+            last_of_vehicle[vehicle] = Some(ph.clone());
+        }
+        last_any_of_vehicle[vehicle] = Some(ph.clone());
         out.push(ph);
     }
     // Default `next`: the next higher id of the same vehicle. Validate explicit ones.
@@ -138,7 +181,28 @@ pub(super) fn resolve_phases(
                 _ => {}
             }
         } else {
-            out[i].next = out[i + 1..].iter().find(|q| q.vehicle == out[i].vehicle).map(|q| q.id);
+            // Within a special series the next phase of the series (none after its last: the
+            // state is restored there); outside, the next phase that is in no series.
+            let (id, vehicle) = (out[i].id, out[i].vehicle);
+            let block = in_series(id);
+            out[i].next = match block {
+                Some(s) if id == s.through => None,
+                _ => out[i + 1..].iter().find(|q| q.vehicle == vehicle && in_series(q.id) == block).map(|q| q.id),
+            };
+        }
+        if let Some(s) = out[i].special {
+            let vehicle = out[i].vehicle;
+            for end in [s.first, s.through] {
+                match out.iter().find(|q| q.id == end) {
+                    Some(q) if q.vehicle == vehicle => {}
+                    _ => {
+                        return Err(cx.invalid(
+                            &["phase", &key, "special"],
+                            format!("special series phase {end} is not a phase of the same vehicle"),
+                        ))
+                    }
+                }
+            }
         }
         if let Some(r) = out[i].repeat {
             match out.iter().find(|q| q.id == r.through) {
