@@ -4,9 +4,6 @@
 //! series flies exactly what the same phases flown in line would; series nest; bad series are
 //! deck errors.
 
-use crate::common;
-
-use common::Points;
 use mats::mission::{PhaseEventKind, RunSummary};
 
 /// A burn (phase 10), a coast (20) and a second burn (30); phase 10's end state is also
