@@ -10,6 +10,10 @@
 //! - `missions/nesc_atmos_02_tumbling_brick_30s`: NESC case 2, 6DOF, 30 s with a print every
 //!   0.1 s (300 steps of RKF7(8)); inside the check-case envelope (tests/integration/val_nesc.rs).
 //!   Target ≤ 2 ms.
+//! - `missions/two_stage_to_orbit_all_print_points`: the pad-to-orbit deck with its first stage
+//!   to impact and the special series that follows a non-ignited upper stage to impact.
+//! - `missions/spacecraft_slew_900s_autopilot`: 6DOF with the attitude autopilot and the
+//!   gravity-gradient torque, 900 s, guidance answered by the deck's command script.
 //!
 //! Per-step costs of each integrator on a J2 right-hand side are in `benches/integrators.rs`.
 //! Run with `cargo bench --bench missions`.
@@ -52,6 +56,7 @@ fn missions(c: &mut Criterion) {
         ("two_stage_to_orbit_all_print_points", "two_stage_to_orbit.toml"),
         ("orbit_apsides_21_located_events", "orbit_apsides.toml"),
         ("nesc_atmos_02_tumbling_brick_30s", "nesc/atmos_02.toml"),
+        ("spacecraft_slew_900s_autopilot", "spacecraft_slew.toml"),
     ] {
         let mission = deck(file);
         let summary = mats::mission::run(&mission, &mut NullSink).expect("reference deck runs");

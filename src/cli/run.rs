@@ -214,7 +214,10 @@ fn run(args: &RunArgs, stop: &Arc<AtomicBool>) -> Result<()> {
         false => None,
     };
     let mut stations = match mission.stations.is_empty() {
-        false => Some(mats::output::StationsCsv::new(create("stations.csv")?, &mission.stations, &mission.body)?),
+        false => {
+            let partials = mission.phases.iter().any(|p| p.variational);
+            Some(mats::output::StationsCsv::new(create("stations.csv")?, &mission.stations, &mission.body, partials)?)
+        }
         true => None,
     };
     let record_path = (!args.no_record).then(|| args.record.clone().unwrap_or_else(|| dir.join("run.mcap")));

@@ -5,7 +5,11 @@
 use crate::body::CentralBody;
 use crate::frame::geodetic::{geodetic_to_body_fixed, Geodetic};
 use crate::frame::ned_from_earth_fixed;
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{Matrix3, RowVector3, SMatrix, Vector3};
+
+/// Partial derivatives of (range m, range rate m/s, azimuth rad, elevation rad) with respect
+/// to the inertial state (r m, v m/s), one row per observable.
+pub type ObservationPartials = SMatrix<f64, 4, 6>;
 
 /// A tracking station on the central body's surface.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -64,6 +68,43 @@ impl Station {
         }
     }
 
+    /// ∂(range, range rate, azimuth, elevation)/∂(r, v) of [`Self::observe`] at the same
+    /// arguments, analytic: with ρ the station-to-vehicle vector and u the vehicle's velocity
+    /// relative to the rotating body, both in body-fixed axes (C the inertial → body-fixed
+    /// rotation, ω the body's angular velocity), ∂ρ/∂r = C, ∂u/∂r = −C [ω×], ∂u/∂v = C;
+    /// range rate ρ̂·u; azimuth and elevation from the local NED components of ρ.
+    pub fn partials(
+        &self,
+        body: &CentralBody,
+        t_s: f64,
+        r_m: &Vector3<f64>,
+        v_m_s: &Vector3<f64>,
+    ) -> ObservationPartials {
+        let c = body.rotation.inertial_to_body(t_s);
+        let rho = c * r_m - self.position_bf_m;
+        let u = c * body.relative_velocity(r_m, v_m_s);
+        let range = rho.norm();
+        let rho_hat = rho / range;
+        let range_rate = rho_hat.dot(&u);
+        let du_dr = -c * body.rotation.omega_rad_s().cross_matrix();
+        let mut h = ObservationPartials::zeros();
+        let range_r: RowVector3<f64> = rho_hat.transpose() * c;
+        h.fixed_view_mut::<1, 3>(0, 0).copy_from(&range_r);
+        let rate_rho: RowVector3<f64> = ((u - rho_hat * range_rate) / range).transpose();
+        h.fixed_view_mut::<1, 3>(1, 0).copy_from(&(rate_rho * c + rho_hat.transpose() * du_dr));
+        h.fixed_view_mut::<1, 3>(1, 3).copy_from(&(rho_hat.transpose() * c));
+        let n = self.ned_from_bf * rho;
+        let h2 = n.x * n.x + n.y * n.y;
+        let horizontal = h2.sqrt();
+        let az_n = RowVector3::new(-n.y / h2, n.x / h2, 0.0);
+        let n2 = range * range;
+        let el_n = RowVector3::new(n.z * n.x / (horizontal * n2), n.z * n.y / (horizontal * n2), -horizontal / n2);
+        let n_r = self.ned_from_bf * c;
+        h.fixed_view_mut::<1, 3>(2, 0).copy_from(&(az_n * n_r));
+        h.fixed_view_mut::<1, 3>(3, 0).copy_from(&(el_n * n_r));
+        h
+    }
+
     /// Whether the station sees a vehicle with this observation (elevation at or above the
     /// station's minimum).
     pub fn sees(&self, o: &Observation) -> bool {
@@ -85,6 +126,43 @@ mod tests {
 
     fn at(lat_deg: f64, lon_deg: f64, alt_m: f64) -> Geodetic {
         Geodetic { lat_rad: lat_deg.to_radians(), lon_rad: lon_deg.to_radians(), alt_m }
+    }
+
+    /// The analytic partials equal central differences of the observation (steps 1 m and
+    /// 1 mm/s; truncation ~1e-10 relative) on the rotating WGS-84 Earth, for a vehicle in
+    /// a general position and velocity. Tolerance 1e-7 of each row's largest entry.
+    #[test]
+    fn partials_match_central_differences() {
+        let body = CentralBody::earth_wgs84();
+        let st = Station::new("s", at(28.5, -80.6, 3.0), 0.0, &body);
+        let t = 777.0;
+        let r = Vector3::new(1.1e6, -5.3e6, 3.4e6);
+        let v = Vector3::new(4200.0, 2100.0, -3900.0);
+        let h = st.partials(&body, t, &r, &v);
+        let obs = |r: &Vector3<f64>, v: &Vector3<f64>| {
+            let o = st.observe(&body, t, r, v);
+            nalgebra::Vector4::new(o.range_m, o.range_rate_m_s, o.azimuth_rad, o.elevation_rad)
+        };
+        for k in 0..6 {
+            let step = if k < 3 { 1.0 } else { 1e-3 };
+            let mut dr = Vector3::zeros();
+            let mut dv = Vector3::zeros();
+            if k < 3 {
+                dr[k] = step
+            } else {
+                dv[k - 3] = step
+            }
+            let fd = (obs(&(r + dr), &(v + dv)) - obs(&(r - dr), &(v - dv))) / (2.0 * step);
+            for row in 0..4 {
+                let scale = h.row(row).abs().max();
+                assert!(
+                    (h[(row, k)] - fd[row]).abs() < 1e-7 * scale,
+                    "row {row} col {k}: {} vs {}",
+                    h[(row, k)],
+                    fd[row]
+                );
+            }
+        }
     }
 
     /// A vehicle 500 km up, 10° of longitude east of an equatorial station on a sphere: range

@@ -118,3 +118,86 @@ fn err_variational_inputs_rejected() {
     };
     assert!(format!("{e:#}").contains("cannot carry the variational equations"), "{e:#}");
 }
+
+/// The observation partials of `stations.csv` (∂(range, range rate, azimuth, elevation)/∂(r₀,
+/// v₀) = H Φ) against central differences of the observations of re-flown trajectories whose
+/// initial state is perturbed (1 m, 1 mm/s), for a 20-minute LEO arc seen from a station on
+/// the rotating Earth. Tolerance 1e-6 of each row's largest entry (measured 4e-8; the
+/// central differences' truncation and the integrator's 1e-13 set the floor).
+#[test]
+fn val_observation_partials_match_perturbed_trajectories() {
+    let r0 = [6_878_137.0, 0.0, 0.0];
+    let v0 = [0.0, 6_620.0, 3_760.0];
+    let deck = |r: [f64; 3], v: [f64; 3]| {
+        format!(
+            r#"
+[mission]
+name = "observation_partials"
+epoch = "2000-01-01T12:00:00 TT"
+[station.radar]
+lat_deg = 25.0
+lon_deg = 40.0
+[vehicle.sat]
+mass_kg = 100.0
+initial.cartesian = {{ r_m = {r:?}, v_m_s = {v:?} }}
+[phase.1]
+integrator = "rkf78"
+rel_tol = 1e-13
+abs_tol = 1e-10
+gravity = {{ model = "zonal", set = "wgs84" }}
+drag = false
+variational = true
+print_interval_s = 300.0
+duration_s = 1200.0
+"#
+        )
+    };
+    let rows = |text: &str| -> Vec<Vec<f64>> {
+        let m = mats::deck::load_str(text, "partials.toml", &[]).expect("deck loads");
+        let mut out = Vec::new();
+        {
+            let mut csv = mats::output::StationsCsv::new(&mut out, &m.stations, &m.body, true).expect("header");
+            mats::mission::run(&m, &mut csv).expect("runs");
+        }
+        let text = String::from_utf8(out).expect("utf-8");
+        let mut lines = text.lines();
+        assert_eq!(lines.next().expect("header").split(',').count(), 9 + 24);
+        lines
+            .map(|l| l.split(',').skip(4).filter(|x| *x != "radar").map(|x| x.parse().expect("number")).collect())
+            .collect()
+    };
+    let nominal = rows(&deck(r0, v0));
+    assert_eq!(nominal.len(), 5);
+    // Columns after the skip: range, range rate, az deg, el deg, visible, then 24 partials.
+    let observables = |row: &[f64]| [row[0], row[1], row[2].to_radians(), row[3].to_radians()];
+    let mut worst = 0.0f64;
+    for k in 0..6 {
+        let step = if k < 3 { 1.0 } else { 1e-3 };
+        let (mut rp, mut rm, mut vp, mut vm) = (r0, r0, v0, v0);
+        if k < 3 {
+            rp[k] += step;
+            rm[k] -= step;
+        } else {
+            vp[k - 3] += step;
+            vm[k - 3] -= step;
+        }
+        let (plus, minus) = (rows(&deck(rp, vp)), rows(&deck(rm, vm)));
+        for (i, row) in nominal.iter().enumerate().skip(1) {
+            let (a, b) = (observables(&plus[i]), observables(&minus[i]));
+            for obs in 0..4 {
+                let scale = (0..6).map(|c| row[5 + obs * 6 + c].abs()).fold(0.0, f64::max);
+                let mut fd = (a[obs] - b[obs]) / (2.0 * step);
+                if obs == 2 {
+                    // Azimuth differences across north wrap by 2π.
+                    fd = ((a[obs] - b[obs] + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
+                        - std::f64::consts::PI)
+                        / (2.0 * step);
+                }
+                let err = (row[5 + obs * 6 + k] - fd).abs() / scale;
+                worst = worst.max(err);
+                assert!(err < 1e-6, "point {i}, observable {obs}, component {k}: {} vs {fd}", row[5 + obs * 6 + k]);
+            }
+        }
+    }
+    println!("observation partials vs re-flown trajectories: worst {worst:.1e} of the row scale");
+}
