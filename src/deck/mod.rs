@@ -15,6 +15,20 @@ mod schema;
 pub use error::{DeckError, Location};
 pub use header::header_print;
 
+/// A minimal mission about the Moon (epoch 2024-01-01 TDB), for tests that need the Moon's
+/// central body with its IAU orientation.
+#[cfg(test)]
+pub(crate) fn moon_test_mission() -> crate::mission::Mission {
+    load_str(
+        "[mission]\nname = \"m\"\nepoch = \"2024-01-01T00:00:00 TDB\"\ncentral_body = \"moon\"\n\
+         [vehicle.s]\nmass_kg = 1.0\ninitial.cartesian = { r_m = [1.9e6, 0.0, 0.0], v_m_s = [0.0, 1600.0, 0.0] }\n\
+         [phase.1]\nduration_s = 1.0\n",
+        "m.toml",
+        &[],
+    )
+    .expect("moon deck")
+}
+
 use crate::mission::Mission;
 use std::path::Path;
 

@@ -228,6 +228,7 @@ pub struct AeroMomentsInput {
     pub clp_per_rad: Option<f64>,
     pub clr_per_rad: Option<f64>,
     pub cmq_per_rad: Option<f64>,
+    pub cm_alpha_dot_per_rad: Option<f64>,
     pub cnp_per_rad: Option<f64>,
     pub cnr_per_rad: Option<f64>,
 }

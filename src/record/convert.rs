@@ -337,14 +337,7 @@ mod orientation_tests {
     #[test]
     fn body_frame_pose_matches_the_engine_rotation() {
         let earth = CentralBody::earth_wgs84();
-        let mission = crate::deck::load_str(
-            "[mission]\nname = \"m\"\nepoch = \"2024-01-01T00:00:00 TDB\"\ncentral_body = \"moon\"\n\
-             [vehicle.s]\nmass_kg = 1.0\ninitial.cartesian = { r_m = [1.9e6, 0.0, 0.0], v_m_s = [0.0, 1600.0, 0.0] }\n\
-             [phase.1]\nduration_s = 1.0\n",
-            "m.toml",
-            &[],
-        )
-        .expect("moon deck");
+        let mission = crate::deck::moon_test_mission();
         let r_bf = Vector3::new(1.2e6, -0.7e6, 0.9e6);
         for (rot, t) in [(earth.rotation, 3_600.0), (mission.body.rotation, 86_400.0 * 3.0)] {
             let via_pose = earth_orientation(&rot, t) * r_bf;

@@ -24,6 +24,30 @@ pub struct Elements {
 }
 
 const SINGULAR: f64 = 1e-11;
+
+/// Inclination (rad in [0, π]) and right ascension of the ascending node (rad in [0, 2π)) of
+/// the orbit through `r_m`, `v_m_s` (integration frame) on the equator of a body whose pole is
+/// the unit vector `pole` (integration frame). The node is measured about the pole from the
+/// ascending node of the body's equator on the frame's equator (the IAU convention: right
+/// ascension α₀ + 90° of the pole's α₀), or from the frame's x axis when the poles coincide;
+/// for a pole along the frame's z axis these are the ordinary inclination and RAAN.
+pub fn equatorial_inc_raan(r_m: &Vector3<f64>, v_m_s: &Vector3<f64>, pole: &Vector3<f64>) -> (f64, f64) {
+    let h = r_m.cross(v_m_s);
+    let h_hat = h / h.norm();
+    let inc = h_hat.dot(pole).clamp(-1.0, 1.0).acos();
+    let node_of_equator = Vector3::z().cross(pole);
+    let x_eq = if node_of_equator.norm() > SINGULAR {
+        node_of_equator.normalize()
+    } else {
+        (Vector3::x() - pole * pole.x).normalize()
+    };
+    let y_eq = pole.cross(&x_eq);
+    let node = pole.cross(&h_hat);
+    if node.norm() < SINGULAR {
+        return (inc, 0.0);
+    }
+    (inc, wrap(node.dot(&y_eq).atan2(node.dot(&x_eq))))
+}
 const TAU: f64 = std::f64::consts::TAU;
 
 fn wrap(angle: f64) -> f64 {

@@ -15,9 +15,10 @@ const SURFACE_TOL_M: f64 = 1e-3;
 /// Most refinements of the impact radius (each gains about the flattening's factor).
 const MAX_REFINEMENTS: usize = 20;
 
-/// The surface and gravity an impact prediction needs, copied from the central body.
+/// The central body's gravity, surface and rotation as the derived outputs need them (the
+/// impact prediction, elements on the body's equator), copied from the central body.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ImpactModel {
+pub struct BodyModel {
     /// Gravitational parameter, m³/s².
     pub mu_m3_s2: f64,
     /// Surface ellipsoid, body-fixed axes.
@@ -50,7 +51,7 @@ fn time_since_periapsis(nu: f64, e: f64, a_m: f64, mu: f64) -> f64 {
     }
 }
 
-impl ImpactModel {
+impl BodyModel {
     /// The impact of the vacuum conic through position `r_m` and velocity `v_m_s` (integration
     /// frame, relative to the body's centre) at time `t_s`; `None` when the conic never reaches
     /// the surface (periapsis above it, or a parabola).
@@ -96,8 +97,8 @@ impl ImpactModel {
 mod tests {
     use super::*;
 
-    fn sphere_model() -> ImpactModel {
-        ImpactModel {
+    fn sphere_model() -> BodyModel {
+        BodyModel {
             mu_m3_s2: 3.986004418e14,
             ellipsoid: Ellipsoid::sphere(6_378_137.0),
             rotation: UniformRotation::about_z(0.0, 0.0),

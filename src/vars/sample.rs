@@ -2,7 +2,7 @@
 //! from it once (geodetic position, Earth-relative velocity, osculating elements).
 
 use super::elements::{self, Elements};
-use super::impact::{ImpactModel, ImpactPoint};
+use super::impact::{BodyModel, ImpactPoint};
 use crate::body::CentralBody;
 use crate::dynamics::rigid_body::{euler_321_from_dcm, Euler321};
 use crate::frame::geodetic::{body_fixed_to_geodetic, Geodetic};
@@ -172,8 +172,9 @@ pub struct Derived {
     pub euler_ned: Euler321,
     /// Body angular velocity relative to the rotating central body, body axes, rad/s.
     pub omega_body_wrt_body_rad_s: Vector3<f64>,
-    /// The central body's gravity, surface and rotation, for the impact prediction.
-    pub impact_model: ImpactModel,
+    /// The central body's gravity, surface and rotation, for the impact prediction and the
+    /// elements on its equator.
+    pub body_model: BodyModel,
 }
 
 impl Derived {
@@ -228,14 +229,22 @@ impl Derived {
             h_m2_s: r.cross(&v).norm(),
             euler_ned,
             omega_body_wrt_body_rad_s,
-            impact_model: ImpactModel { mu_m3_s2: mu, ellipsoid: body.ellipsoid, rotation: body.rotation },
+            body_model: BodyModel { mu_m3_s2: mu, ellipsoid: body.ellipsoid, rotation: body.rotation },
         }
+    }
+
+    /// Osculating inclination and right ascension of the ascending node (rad) on the central
+    /// body's equator at the instant (see [`elements::equatorial_inc_raan`]).
+    pub fn equatorial_inc_raan(&self) -> (f64, f64) {
+        let m = self.body_model.rotation.inertial_to_body(self.s.t_s);
+        let pole = Vector3::new(m[(2, 0)], m[(2, 1)], m[(2, 2)]);
+        elements::equatorial_inc_raan(&self.s.r_m, &self.s.v_m_s, &pole)
     }
 
     /// The vacuum impact point of the current state on the central body's ellipsoid (`None`
     /// when the conic does not reach the surface).
     pub fn impact(&self) -> Option<ImpactPoint> {
-        self.impact_model.predict(self.s.t_s, &self.s.r_m, &self.s.v_m_s)
+        self.body_model.predict(self.s.t_s, &self.s.r_m, &self.s.v_m_s)
     }
 }
 
@@ -243,6 +252,7 @@ impl Derived {
 mod tests {
     use super::*;
     use crate::vars::Var;
+    use std::f64::consts::FRAC_PI_2;
 
     /// A circular equatorial orbit has known closed-form values for every orbital variable.
     #[test]
@@ -262,6 +272,37 @@ mod tests {
         assert!((get(Var::Energy) + body.mu_m3_s2 / (2.0 * r)).abs() < 1e-6);
         let period = std::f64::consts::TAU * (r.powi(3) / body.mu_m3_s2).sqrt();
         assert!((get(Var::Period) - period).abs() < 1e-9);
+    }
+
+    /// For the Earth (pole along the frame z axis) the equatorial elements are the ordinary ones;
+    /// about the Moon an orbit built at 30° to the IAU lunar equator, node 200° from that
+    /// equator's node on the J2000 equator (right ascension α₀ + 90°), reads back as such.
+    #[test]
+    fn elements_on_the_central_body_equator() {
+        let earth = CentralBody::earth_wgs84();
+        let s =
+            Sample::kinematic(0.0, 0.0, Vector3::new(4.1e6, -3.3e6, 4.4e6), Vector3::new(3900.0, 5200.0, 1100.0), 1.0);
+        let d = Derived::new(&s, &earth);
+        assert!((Var::IncEq.eval(&d) - Var::Inc.eval(&d)).abs() < 1e-12);
+        assert!((Var::RaanEq.eval(&d) - Var::Raan.eval(&d)).abs() < 1e-12);
+
+        let mission = crate::deck::moon_test_mission();
+        let moon = &mission.body;
+        let t = 3600.0;
+        let m = moon.rotation.inertial_to_body(t);
+        let pole = Vector3::new(m[(2, 0)], m[(2, 1)], m[(2, 2)]);
+        let alpha0 = pole.y.atan2(pole.x);
+        let x_eq = Vector3::new((alpha0 + FRAC_PI_2).cos(), (alpha0 + FRAC_PI_2).sin(), 0.0);
+        let y_eq = pole.cross(&x_eq);
+        let (inc, node) = (30f64.to_radians(), 200f64.to_radians());
+        let a = x_eq * node.cos() + y_eq * node.sin();
+        let h_hat = pole * inc.cos() + a.cross(&pole) * inc.sin();
+        let r = a * 1.84e6;
+        let v = h_hat.cross(&a) * 1600.0;
+        let d = Derived::new(&Sample::kinematic(t, 0.0, r, v, 1.0), moon);
+        assert!((Var::IncEq.eval(&d) - 30.0).abs() < 1e-9, "{}", Var::IncEq.eval(&d));
+        assert!((Var::RaanEq.eval(&d) - 200.0).abs() < 1e-9, "{}", Var::RaanEq.eval(&d));
+        assert!((Var::Inc.eval(&d) - 30.0).abs() > 1.0, "the J2000 inclination differs");
     }
 
     /// Every name parses back to its variable, and names are unique.

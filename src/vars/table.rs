@@ -63,6 +63,8 @@ symbol_table! {
     Ecc => "ecc", "1", "osculating eccentricity", |d| d.el.ecc;
     Inc => "inc_deg", "deg", "osculating inclination to the integration frame's equator", |d| d.el.inc_rad.to_degrees();
     Raan => "raan_deg", "deg", "osculating right ascension of the ascending node", |d| d.el.raan_rad.to_degrees();
+    IncEq => "inc_eq_deg", "deg", "osculating inclination to the central body's own equator at the instant (= inc_deg for the Earth)", |d| d.equatorial_inc_raan().0.to_degrees();
+    RaanEq => "raan_eq_deg", "deg", "ascending node on the central body's equator, from that equator's node on the frame equator (IAU)", |d| d.equatorial_inc_raan().1.to_degrees();
     Argp => "argp_deg", "deg", "osculating argument of periapsis", |d| d.el.argp_rad.to_degrees();
     TrueAnomaly => "ta_deg", "deg", "osculating true anomaly", |d| d.el.ta_rad.to_degrees();
     ArgLat => "arglat_deg", "deg", "argument of latitude ω + ν in [0, 360)", |d| (d.el.argp_rad + d.el.ta_rad).to_degrees().rem_euclid(360.0);

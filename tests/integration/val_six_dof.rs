@@ -287,3 +287,68 @@ sequence = 2
     // Commands 2 (throttle only) and 3 (the script holds past its end) are applied.
     assert_eq!(sink.0.iter().filter(|e| e.kind == PhaseEventKind::Interrupt).count(), 2, "{:#?}", sink.0);
 }
+
+/// A dragless, liftless body flying straight through still air at 200 m/s, 10 km up (US 1976),
+/// pitched 5° nose-up: the pitch angle of attack obeys the short-period equation
+/// `α̈ = (q̄ S c̄ / Iyy) (Cmα α + (Cmq + Cmα̇) α̇ c̄ / 2V)` (with a straight flight path α̇ = q).
+/// Checked: the damping from Cmα̇ alone equals that from Cmq alone to 1e-12 rad, and the
+/// response matches the closed form of the damped oscillator to 1e-6 of α₀ (measured 5.5e-8;
+/// the straight line rises 0.2 m above the sphere in 3 s, a 3e-5 change of density at the end).
+#[test]
+fn val_cm_alpha_dot_damps_like_cmq_on_a_straight_path() {
+    let deck = |damping: &str| {
+        format!(
+            r#"
+[mission]
+name = "alpha_dot"
+epoch = "2000-01-01T12:00:00 TT"
+[central_body]
+rotation_rate_rad_s = 0.0
+greenwich_angle_deg = 0.0
+flattening = 0.0
+[vehicle.body]
+mass_kg = 50.0
+area_m2 = 1.0
+cd = 0.0
+initial.cartesian = {{ r_m = [6388137.0, 0.0, 0.0], v_m_s = [0.0, 200.0, 0.0] }}
+[vehicle.body.rigid_body]
+ixx_kg_m2 = 100.0
+iyy_kg_m2 = 100.0
+izz_kg_m2 = 100.0
+euler_ned_deg = [90.0, 5.0, 0.0]
+aero = {{ span_m = 1.0, chord_m = 1.0, cm = {{ args = ["alpha_pitch_deg"], breakpoints = [[-20.0, 20.0]], values = [{cm20:?}, {cm_20:?}], method = "linear", extremity = "extrapolate" }}, {damping} }}
+[phase.1]
+dof = 6
+integrator = "rkf78"
+rel_tol = 1e-12
+step_s = 0.001
+max_step_s = 0.01
+print_interval_s = 0.05
+gravity = {{ model = "none" }}
+atmosphere = {{ model = "us1976" }}
+duration_s = 3.0
+"#,
+            cm20 = 0.5 * 20f64.to_radians(),
+            cm_20 = -0.5 * 20f64.to_radians(),
+        )
+    };
+    let alpha = |points: &[mats::vars::Derived]| -> Vec<(f64, f64)> {
+        points.iter().map(|d| (d.s.t_s, d.s.alpha_pitch_rad)).collect()
+    };
+    let with_cmq = alpha(&fly(&deck("cmq_per_rad = -20.0"), &[]));
+    let with_alpha_dot = alpha(&fly(&deck("cm_alpha_dot_per_rad = -20.0"), &[]));
+    assert_eq!(with_cmq.len(), with_alpha_dot.len());
+    let same = with_cmq.iter().zip(&with_alpha_dot).map(|(a, b)| (a.1 - b.1).abs()).fold(0.0, f64::max);
+    // Closed form with the density at the start (US 1976, 10 km: 0.41351 kg/m³).
+    let rho = 0.413_510_4;
+    let qbar_s_c = 0.5 * rho * 200.0 * 200.0;
+    let w0 = (qbar_s_c * 0.5 / 100.0f64).sqrt();
+    let zeta = qbar_s_c * 20.0 / (2.0 * 200.0) / 100.0 / (2.0 * w0);
+    let wd = w0 * (1.0 - zeta * zeta).sqrt();
+    let a0 = 5f64.to_radians();
+    let closed = |t: f64| a0 * (-zeta * w0 * t).exp() * ((wd * t).cos() + zeta * w0 / wd * (wd * t).sin());
+    let worst = with_alpha_dot.iter().map(|(t, a)| (a - closed(*t)).abs()).fold(0.0, f64::max);
+    println!("Cmα̇ vs Cmq: {same:.1e} rad; vs the closed form: {:.1e} of α₀ (ζ = {zeta:.3})", worst / a0);
+    assert!(same < 1e-12, "Cmα̇ and Cmq differ by {same:e} rad");
+    assert!(worst < 1e-6 * a0, "closed form off by {:e} of α₀", worst / a0);
+}

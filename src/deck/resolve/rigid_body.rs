@@ -131,6 +131,7 @@ pub(super) fn resolve_rigid_body(
                 clp_per_rad: deriv("clp_per_rad", a.clp_per_rad)?,
                 clr_per_rad: deriv("clr_per_rad", a.clr_per_rad)?,
                 cmq_per_rad: deriv("cmq_per_rad", a.cmq_per_rad)?,
+                cm_alpha_dot_per_rad: deriv("cm_alpha_dot_per_rad", a.cm_alpha_dot_per_rad)?,
                 cnp_per_rad: deriv("cnp_per_rad", a.cnp_per_rad)?,
                 cnr_per_rad: deriv("cnr_per_rad", a.cnr_per_rad)?,
             }

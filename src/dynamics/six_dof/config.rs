@@ -41,8 +41,9 @@ impl InertiaModel {
 /// Aerodynamic moment coefficients about the moment reference point, body axes: static
 /// coefficients (constants or tables of any variable, e.g. `aoa_deg`, `beta_deg`, `mach`) and
 /// rate damping derivatives, `L = q̄ S b (Cl + Clp p b/2V + Clr r b/2V)`,
-/// `M = q̄ S c̄ (Cm + Cmq q c̄/2V)`, `N = q̄ S b (Cn + Cnp p b/2V + Cnr r b/2V)` with
-/// p, q, r the body rates relative to inertial space and V the true airspeed.
+/// `M = q̄ S c̄ (Cm + Cmq q c̄/2V + Cmα̇ α̇ c̄/2V)`, `N = q̄ S b (Cn + Cnp p b/2V + Cnr r b/2V)`
+/// with p, q, r the body rates relative to inertial space, α̇ the rate of the pitch angle of
+/// attack and V the true airspeed.
 #[derive(Debug, Clone)]
 pub struct AeroMoments {
     /// Reference span b (rolling and yawing moments), m.
@@ -61,6 +62,8 @@ pub struct AeroMoments {
     pub clr_per_rad: f64,
     /// Pitch damping Cmq, per rad.
     pub cmq_per_rad: f64,
+    /// Pitch moment due to the rate of the angle of attack Cmα̇, per rad.
+    pub cm_alpha_dot_per_rad: f64,
     /// Yaw due to roll rate Cnp, per rad.
     pub cnp_per_rad: f64,
     /// Yaw damping Cnr, per rad.
@@ -79,6 +82,7 @@ impl AeroMoments {
             clp_per_rad: 0.0,
             clr_per_rad: 0.0,
             cmq_per_rad: 0.0,
+            cm_alpha_dot_per_rad: 0.0,
             cnp_per_rad: 0.0,
             cnr_per_rad: 0.0,
         }
@@ -93,6 +97,7 @@ impl AeroMoments {
             && self.clp_per_rad == 0.0
             && self.clr_per_rad == 0.0
             && self.cmq_per_rad == 0.0
+            && self.cm_alpha_dot_per_rad == 0.0
             && self.cnp_per_rad == 0.0
             && self.cnr_per_rad == 0.0)
     }

@@ -238,7 +238,8 @@ impl<'a> Flight<'a> {
             let (hb, hc) = (b / (2.0 * airspeed), c / (2.0 * airspeed));
             let (p, q, r) = (omega.x, omega.y, omega.z);
             let cl = a.cl.value(&mut lookup) + a.clp_per_rad * p * hb + a.clr_per_rad * r * hb;
-            let cm = a.cm.value(&mut lookup) + a.cmq_per_rad * q * hc;
+            let alpha_dot = if a.cm_alpha_dot_per_rad == 0.0 { 0.0 } else { self.alpha_pitch_rate(y, e, &v_air_body) };
+            let cm = a.cm.value(&mut lookup) + a.cmq_per_rad * q * hc + a.cm_alpha_dot_per_rad * alpha_dot * hc;
             let cn = a.cn.value(&mut lookup) + a.cnp_per_rad * p * hb + a.cnr_per_rad * r * hb;
             m_ref = Vector3::new(b * cl, c * cm, b * cn) * (qbar * e.area_m2);
         }
@@ -250,6 +251,28 @@ impl<'a> Flight<'a> {
         let thrust_body = inv * e.thrust_inertial_n;
         let thrust_cg = e.thrust_moment_origin_body_nm - cg.cross(&thrust_body);
         Some(Moments { aero_force_body_n, aero_moment_cg_nm, total_cg_nm: aero_moment_cg_nm + thrust_cg })
+    }
+
+    /// Rate of the pitch angle of attack `atan2(w, u)` of the air-relative velocity in body axes
+    /// `v_air_body` (rad/s): the inertial acceleration less the air's own (ω_E × v when the air
+    /// co-rotates; the wind's change along the path is neglected), seen from body axes turning
+    /// at the state's body rates.
+    #[inline]
+    fn alpha_pitch_rate(&self, y: &[f64], e: &Eval, v_air_body: &Vector3<f64>) -> f64 {
+        let v = Vector3::new(y[3], y[4], y[5]);
+        let air_accel = if self.tr.forces.corotating {
+            e.accel_m_s2 - self.tr.body.rotation.omega_rad_s().cross(&v)
+        } else {
+            e.accel_m_s2
+        };
+        let v_dot = e.attitude.inverse() * air_accel - state_rates(y).cross(v_air_body);
+        let (u, w) = (v_air_body.x, v_air_body.z);
+        let d = u * u + w * w;
+        if d > 0.0 {
+            (u * v_dot.z - w * v_dot.x) / d
+        } else {
+            0.0
+        }
     }
 
     /// Mass properties from the inertia tables at time `t`, mass `mass` and mass flow `mdot`
