@@ -4,7 +4,6 @@ use mats::mission::run::PrintPoint;
 use mats::mission::{PhaseEventRecord, Sink};
 
 /// Keeps every phase event, ignores print points.
-#[allow(dead_code)]
 #[derive(Default)]
 pub struct Events(pub Vec<PhaseEventRecord>);
 
@@ -19,7 +18,6 @@ impl Sink for Events {
 }
 
 /// Keeps the derived state of every print point (the vehicle's name is dropped).
-#[allow(dead_code)]
 #[derive(Default)]
 pub struct Points(pub Vec<mats::vars::Derived>);
 
