@@ -48,6 +48,8 @@ pub struct StationInput {
 pub struct IterateInput {
     pub max_trajectories: Option<u32>,
     pub print_partials: Option<bool>,
+    /// d goal / d input (rows: goals, columns: inputs) in place of the first perturbed trajectories.
+    pub partials: Option<Vec<Vec<f64>>>,
     pub vary: Vec<VaryInput>,
     #[serde(default)]
     pub goal: Vec<GoalInput>,

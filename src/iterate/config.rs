@@ -75,4 +75,7 @@ pub struct IterateConfig {
     pub max_trajectories: u32,
     /// Print the partials matrix each time it is computed.
     pub print_partials: bool,
+    /// Partials given in the deck, d goal / d input (rows: goals, columns: inputs), used in
+    /// place of the first perturbed trajectories.
+    pub partials: Option<Vec<Vec<f64>>>,
 }

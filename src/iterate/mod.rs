@@ -85,6 +85,9 @@ pub struct Solution {
     pub converged: bool,
     /// Trajectories flown.
     pub trajectories: u32,
+    /// Each partials matrix the Newton–Raphson iterator computed, d goal / d input (goal unit
+    /// per input unit; rows: goals, columns: inputs); none for the extremum search.
+    pub partials: Vec<Vec<Vec<f64>>>,
     /// A readable table of every trajectory.
     pub report: String,
 }
@@ -155,16 +158,31 @@ pub fn solve(mission: &Mission, file: &str, base_dir: Option<&Path>) -> Result<S
     let mut report = String::new();
     match &cfg.objective {
         Objective::Goals(goals) => {
-            let res = newton::solve(&x0, &bounds, cfg.max_trajectories, |x| {
+            // Given partials are d goal / d input; the iterator works in goal tolerances per
+            // perturbation.
+            let given = cfg.partials.as_ref().map(|p| {
+                nalgebra::DMatrix::from_fn(goals.len(), bounds.len(), |i, k| {
+                    p[i][k] * bounds[k].perturbation / goals[i].tol
+                })
+            });
+            let res = newton::solve(&x0, &bounds, cfg.max_trajectories, given, |x| {
                 let (m, s, n) = fly(x)?;
                 goals.iter().map(|g| Ok((read(&g.probe, &s, &m, n)? - g.value) / g.tol)).collect()
             })?;
             let values: Vec<f64> = res.scaled_residuals.iter().zip(goals).map(|(r, g)| g.value + r * g.tol).collect();
             write_newton_report(&mut report, cfg, goals, &res);
+            let partials = res
+                .partials
+                .iter()
+                .map(|p| {
+                    (0..goals.len()).map(|i| (0..bounds.len()).map(|k| p[(i, k)] * goals[i].tol).collect()).collect()
+                })
+                .collect();
             Ok(Solution {
                 overrides: overrides_for(&cfg.vary, &res.x),
                 x: res.x,
                 values,
+                partials,
                 converged: res.converged,
                 trajectories: res.trials.len() as u32,
                 report,
@@ -198,6 +216,7 @@ pub fn solve(mission: &Mission, file: &str, base_dir: Option<&Path>) -> Result<S
             Ok(Solution {
                 overrides: overrides_for(&cfg.vary, &[res.x]),
                 x: vec![res.x],
+                partials: Vec::new(),
                 values: vec![res.value],
                 converged: res.converged,
                 trajectories: res.trials.len() as u32,

@@ -73,11 +73,15 @@ fn converged(r: &[f64]) -> bool {
 }
 
 /// Solve `residual(x) = 0` to |residual| ≤ 1 (the residuals come scaled by their tolerances)
-/// from `x0` within `max_trajectories` evaluations. `residual` flies one trajectory.
+/// from `x0` within `max_trajectories` evaluations. `residual` flies one trajectory. `given`
+/// partials (scaled residual per perturbation of each input, as the iterator forms them) take
+/// the place of the first generation of perturbed trajectories; like kept partials they are
+/// recomputed when a correction does not improve.
 pub fn solve<E>(
     x0: &[f64],
     bounds: &[Bounds],
     max_trajectories: u32,
+    given: Option<DMatrix<f64>>,
     mut residual: impl FnMut(&[f64]) -> Result<Vec<f64>, E>,
 ) -> Result<NewtonResult, E> {
     let n = x0.len();
@@ -92,7 +96,7 @@ pub fn solve<E>(
     let mut r = fly(&x, Flown::Nominal, &mut trials)?;
     let m = r.len();
     // Partials in scaled variables u = x / perturbation: column j is r(x + h_j e_j) − r(x).
-    let mut jac: Option<(DMatrix<f64>, bool)> = None;
+    let mut jac: Option<(DMatrix<f64>, bool)> = given.filter(|j| j.shape() == (m, n)).map(|j| (j, false));
     let budget_left = |trials: &Vec<Trial>| (trials.len() as u32) < max_trajectories;
     while !converged(&r) && budget_left(&trials) {
         let fresh = match &jac {
@@ -180,7 +184,7 @@ mod tests {
     #[test]
     fn solves_square_nonlinear_system() {
         let tol = 1e-10;
-        let res = solve(&[1.0, 1.0], &[b(1e-6), b(1e-6)], 60, |x: &[f64]| {
+        let res = solve(&[1.0, 1.0], &[b(1e-6), b(1e-6)], 60, None, |x: &[f64]| {
             Ok::<_, ()>(vec![(x[0] * x[0] - 2.0) / tol, (x[0] * x[1] - 3.0) / tol])
         })
         .unwrap();
@@ -192,9 +196,10 @@ mod tests {
     /// One goal, two variables (under-determined): the minimum-norm correction from the start.
     #[test]
     fn under_determined_takes_minimum_norm_step() {
-        let res =
-            solve(&[0.0, 0.0], &[b(1e-3), b(1e-3)], 20, |x: &[f64]| Ok::<_, ()>(vec![(x[0] + x[1] - 2.0) / 1e-9]))
-                .unwrap();
+        let res = solve(&[0.0, 0.0], &[b(1e-3), b(1e-3)], 20, None, |x: &[f64]| {
+            Ok::<_, ()>(vec![(x[0] + x[1] - 2.0) / 1e-9])
+        })
+        .unwrap();
         assert!(res.converged);
         assert!((res.x[0] - 1.0).abs() < 1e-6 && (res.x[1] - 1.0).abs() < 1e-6, "{:?}", res.x);
     }
@@ -203,7 +208,7 @@ mod tests {
     #[test]
     fn respects_bounds_and_stops() {
         let bounds = [Bounds { perturbation: 1e-3, min: 0.0, max: 1.0, max_step: 0.25 }];
-        let res = solve(&[0.5], &bounds, 30, |x: &[f64]| Ok::<_, ()>(vec![(x[0] - 3.0) / 1e-6])).unwrap();
+        let res = solve(&[0.5], &bounds, 30, None, |x: &[f64]| Ok::<_, ()>(vec![(x[0] - 3.0) / 1e-6])).unwrap();
         assert!(!res.converged);
         assert!(res.trials.iter().all(|t| (0.0..=1.0).contains(&t.x[0])));
         assert!((res.x[0] - 1.0).abs() < 1e-12, "{:?}", res.x);

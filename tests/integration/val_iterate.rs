@@ -192,3 +192,34 @@ impl mats::mission::Sink for Quiet {
         Ok(())
     }
 }
+
+/// The paper's input partials: the sma/ecc problem solved once, then again with the first
+/// partials matrix of that run given in the deck. The second run skips the first generation
+/// of perturbed trajectories (two here) and meets the same closed form.
+#[test]
+fn val_newton_with_input_partials_skips_the_first_perturbations() {
+    let iterate = r#"[iterate]
+vary = [
+    { path = "vehicle.sat.initial.geodetic.speed_m_s", perturbation = 0.1, max_step = 200.0 },
+    { path = "vehicle.sat.initial.geodetic.fpa_deg", perturbation = 0.01, min = -10.0, max = 10.0 },
+]
+goal = [
+    { var = "sma_km", phase = 10, value = 7200.0, tol = 1e-7 },
+    { var = "ecc", phase = 10, value = 0.1, tol = 1e-11 },
+]
+"#;
+    let first = solved(&deck(iterate));
+    let p = &first.partials[0];
+    let given = format!("partials = [{:?}, {:?}]\n", p[0], p[1]);
+    let second = solved(&deck(&iterate.replace("vary = [", &format!("{given}vary = ["))));
+    println!("input partials: {} trajectories instead of {}", second.trajectories, first.trajectories);
+    assert!(second.trajectories + 2 <= first.trajectories, "{}\n{}", second.report, first.report);
+    let (r0, a, e) = (RE + ALT0_M, 7_200_000.0, 0.1);
+    let v = (MU * (2.0 / r0 - 1.0 / a)).sqrt();
+    let gamma = ((MU * a * (1.0 - e * e)).sqrt() / (r0 * v)).acos().to_degrees();
+    assert!((second.x[0] - v).abs() < 1e-5 && (second.x[1] - gamma).abs() < 1e-7, "{:?}\n{}", second.x, second.report);
+    // A partials matrix of the wrong shape is a deck error.
+    let bad = deck(&iterate.replace("vary = [", "partials = [[1.0, 2.0]]\nvary = ["));
+    let err = mats::deck::load_str(&bad, "targeting.toml", &[]).expect_err("wrong shape").to_string();
+    assert!(err.contains("give 2 rows (goals) of 2 numbers (inputs)"), "{err}");
+}

@@ -95,7 +95,32 @@ pub(super) fn resolve_iterate(
     if max_trajectories < 2 {
         return Err(cx.invalid(&["iterate", "max_trajectories"], "at least 2 trajectories are needed"));
     }
-    Ok(IterateConfig { vary, objective, max_trajectories, print_partials: it.print_partials.unwrap_or(false) })
+    let partials = match (&it.partials, &objective) {
+        (None, _) => None,
+        (Some(_), Objective::Extremum { .. }) => {
+            return Err(cx.invalid(&["iterate", "partials"], "partials are for goals; the extremum search takes none"))
+        }
+        (Some(p), Objective::Goals(goals)) => {
+            let shape_ok = p.len() == goals.len() && p.iter().all(|row| row.len() == vary.len());
+            if !shape_ok {
+                return Err(cx.invalid(
+                    &["iterate", "partials"],
+                    format!("give {} rows (goals) of {} numbers (inputs), d goal / d input", goals.len(), vary.len()),
+                ));
+            }
+            if let Some(bad) = p.iter().flatten().find(|x| !x.is_finite()) {
+                return Err(cx.invalid(&["iterate", "partials"], format!("{bad} is not finite")));
+            }
+            Some(p.clone())
+        }
+    };
+    Ok(IterateConfig {
+        vary,
+        objective,
+        max_trajectories,
+        print_partials: it.print_partials.unwrap_or(false),
+        partials,
+    })
 }
 
 fn resolve_vary(cx: &Ctx, v: &VaryInput) -> Result<Vary, DeckError> {
