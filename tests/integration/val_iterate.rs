@@ -69,12 +69,9 @@ goal = [{ var = "apo_alt_km", phase = 10, value = 1000.0, tol = 1e-6 }]
     assert!(s.trajectories <= 12, "{} trajectories\n{}", s.trajectories, s.report);
 }
 
-/// Two goals, two inputs across the same phase: speed and flight-path angle for a = 7200 km and
-/// e = 0.1 (r0 lies between periapsis and apoapsis). Closed form: v² = μ (2/r0 − 1/a), h = r0 v cos γ = √(μ a (1 − e²)).
-#[test]
-fn val_newton_speed_and_fpa_for_sma_and_ecc() {
-    let text = deck(
-        r#"[iterate]
+/// The `[iterate]` table of the two-goal problem: speed and flight-path angle for a = 7200 km
+/// and e = 0.1.
+const SMA_ECC_ITERATE: &str = r#"[iterate]
 vary = [
     { path = "vehicle.sat.initial.geodetic.speed_m_s", perturbation = 0.1, max_step = 200.0 },
     { path = "vehicle.sat.initial.geodetic.fpa_deg", perturbation = 0.01, min = -10.0, max = 10.0 },
@@ -83,12 +80,22 @@ goal = [
     { var = "sma_km", phase = 10, value = 7200.0, tol = 1e-7 },
     { var = "ecc", phase = 10, value = 0.1, tol = 1e-11 },
 ]
-"#,
-    );
-    let s = solved(&text);
+"#;
+
+/// Closed form of the two-goal problem: v² = μ (2/r0 − 1/a), h = r0 v cos γ = √(μ a (1 − e²));
+/// returns (speed m/s, flight-path angle deg).
+fn sma_ecc_closed_form() -> (f64, f64) {
     let (r0, a, e) = (RE + ALT0_M, 7_200_000.0, 0.1);
     let v = (MU * (2.0 / r0 - 1.0 / a)).sqrt();
-    let gamma = ((MU * a * (1.0 - e * e)).sqrt() / (r0 * v)).acos().to_degrees();
+    (v, ((MU * a * (1.0 - e * e)).sqrt() / (r0 * v)).acos().to_degrees())
+}
+
+/// Two goals, two inputs across the same phase: speed and flight-path angle for a = 7200 km and
+/// e = 0.1 (r0 lies between periapsis and apoapsis).
+#[test]
+fn val_newton_speed_and_fpa_for_sma_and_ecc() {
+    let s = solved(&deck(SMA_ECC_ITERATE));
+    let (v, gamma) = sma_ecc_closed_form();
     println!(
         "sma/ecc targeting: speed error {:.3e} m/s, fpa error {:.3e} deg in {} trajectories",
         s.x[0] - v,
@@ -198,28 +205,16 @@ impl mats::mission::Sink for Quiet {
 /// of perturbed trajectories (two here) and meets the same closed form.
 #[test]
 fn val_newton_with_input_partials_skips_the_first_perturbations() {
-    let iterate = r#"[iterate]
-vary = [
-    { path = "vehicle.sat.initial.geodetic.speed_m_s", perturbation = 0.1, max_step = 200.0 },
-    { path = "vehicle.sat.initial.geodetic.fpa_deg", perturbation = 0.01, min = -10.0, max = 10.0 },
-]
-goal = [
-    { var = "sma_km", phase = 10, value = 7200.0, tol = 1e-7 },
-    { var = "ecc", phase = 10, value = 0.1, tol = 1e-11 },
-]
-"#;
-    let first = solved(&deck(iterate));
+    let first = solved(&deck(SMA_ECC_ITERATE));
     let p = &first.partials[0];
     let given = format!("partials = [{:?}, {:?}]\n", p[0], p[1]);
-    let second = solved(&deck(&iterate.replace("vary = [", &format!("{given}vary = ["))));
+    let second = solved(&deck(&SMA_ECC_ITERATE.replace("vary = [", &format!("{given}vary = ["))));
     println!("input partials: {} trajectories instead of {}", second.trajectories, first.trajectories);
     assert!(second.trajectories + 2 <= first.trajectories, "{}\n{}", second.report, first.report);
-    let (r0, a, e) = (RE + ALT0_M, 7_200_000.0, 0.1);
-    let v = (MU * (2.0 / r0 - 1.0 / a)).sqrt();
-    let gamma = ((MU * a * (1.0 - e * e)).sqrt() / (r0 * v)).acos().to_degrees();
+    let (v, gamma) = sma_ecc_closed_form();
     assert!((second.x[0] - v).abs() < 1e-5 && (second.x[1] - gamma).abs() < 1e-7, "{:?}\n{}", second.x, second.report);
     // A partials matrix of the wrong shape is a deck error.
-    let bad = deck(&iterate.replace("vary = [", "partials = [[1.0, 2.0]]\nvary = ["));
+    let bad = deck(&SMA_ECC_ITERATE.replace("vary = [", "partials = [[1.0, 2.0]]\nvary = ["));
     let err = mats::deck::load_str(&bad, "targeting.toml", &[]).expect_err("wrong shape").to_string();
     assert!(err.contains("give 2 rows (goals) of 2 numbers (inputs)"), "{err}");
 }
