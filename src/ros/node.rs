@@ -21,6 +21,10 @@ use std::net::Ipv4Addr;
 use std::sync::Arc;
 use tokio::runtime::Runtime;
 
+/// How long [`RosNode::linger`] keeps the node up after the last message: a few heartbeat and
+/// acknowledgment rounds of the reliable writers on loopback.
+pub const LINGER: std::time::Duration = std::time::Duration::from_millis(500);
+
 /// A publisher with the ROS name of its topic (for error messages).
 pub(crate) struct Named<M: Serialize> {
     pub(crate) topic: String,
@@ -259,6 +263,14 @@ impl RosNode {
         let name = Name::new(ns, leaf).map_err(|source| RosError::Name { name: topic.to_owned(), source })?;
         let type_name = dds_type_name(type_name)?;
         create_named(&mut self.node, name, topic.to_owned(), type_name, qos)
+    }
+
+    /// Keeps the node up for [`LINGER`] after its last message, so that reliable samples still
+    /// in flight, or waiting for a repair after the subscriber's next acknowledgment, reach
+    /// their subscribers before the writers are destroyed (ros2-client 0.12 does not expose the
+    /// DataWriter's wait for acknowledgments).
+    pub fn linger(&self) {
+        std::thread::sleep(LINGER);
     }
 
     /// Waits until the readers discovered on this node's topics have not changed for `quiet`

@@ -47,11 +47,13 @@ impl<'a> RosSink<'a> {
         })
     }
 
-    /// Publishes the phase ends still held (their `next_phase` unknown) and returns the first
-    /// publish error, if any.
+    /// Publishes the phase ends still held (their `next_phase` unknown), lets the reliable
+    /// samples reach their subscribers ([`RosNode::linger`]) and returns the first publish
+    /// error, if any.
     pub fn finish(mut self) -> Result<(), RosError> {
         self.events.flush(&mut self.mapped);
         self.publish_mapped();
+        self.node.linger();
         self.error.map_or(Ok(()), Err)
     }
 
