@@ -483,11 +483,10 @@ fn fly(
         let (next, detail) = match (jump, phase.special) {
             (Some(j), _) => (Some(j), format!("next phase {j}")),
             (None, Some(s)) => {
-                let saved = st.clone();
                 specials.push(SpecialFrame {
                     trigger: phase.id,
                     through: s.through,
-                    saved,
+                    saved: st.clone(),
                     repeats: std::mem::take(&mut repeats),
                 });
                 (

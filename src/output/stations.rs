@@ -14,6 +14,8 @@ use std::io::Write;
 const OBSERVABLES: [&str; 4] = ["range", "range_rate", "az_rad", "el_rad"];
 /// Initial-state components of the partial-derivative columns.
 const INITIAL_STATE: [&str; 6] = ["x0", "y0", "z0", "vx0", "vy0", "vz0"];
+/// The 24 empty partial-derivative fields of a row without a state transition matrix.
+const EMPTY_PARTIALS: &str = ",,,,,,,,,,,,,,,,,,,,,,,,";
 
 /// Writes `vehicle,phase,t_s,station,range_m,range_rate_m_s,az_deg,el_deg,visible` (one row
 /// per print point and station; `visible` is 1 at or above the station's minimum elevation).
@@ -73,7 +75,7 @@ impl<W: Write> Sink for StationsCsv<'_, W> {
                             }
                         }
                     }
-                    None => write!(self.out, "{}", ",".repeat(24))?,
+                    None => self.out.write_all(EMPTY_PARTIALS.as_bytes())?,
                 }
             }
             writeln!(self.out)?;

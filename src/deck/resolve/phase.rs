@@ -60,13 +60,18 @@ pub(super) fn default_phase(vehicle: usize, engines: usize, body: &CentralBody) 
     }
 }
 
+/// The series a `special = { first, through }` input names (`through` defaults to `first`).
+fn special_of(s: &crate::deck::schema::SpecialInput) -> Special {
+    Special { first: s.first, through: s.through.unwrap_or(s.first) }
+}
+
 /// The special series blocks `first ..= through` the phases declare: each with `first ≤
 /// through`, none containing its own declaring phase, no two overlapping.
 fn special_series_blocks(cx: &Ctx, ids: &[(u32, &str, &PhaseInput)]) -> Result<Vec<Special>, DeckError> {
     let mut blocks: Vec<Special> = Vec::new();
     for &(id, key, p) in ids {
         let Some(s) = &p.special else { continue };
-        let block = Special { first: s.first, through: s.through.unwrap_or(s.first) };
+        let block = special_of(s);
         let path = ["phase", key, "special"];
         if block.through < block.first {
             return Err(
@@ -162,7 +167,7 @@ pub(super) fn resolve_phases(
             }
             ph.repeat = Some(Repeat { count: r.count, through });
         }
-        ph.special = p.special.as_ref().map(|s| Special { first: s.first, through: s.through.unwrap_or(s.first) });
+        ph.special = p.special.as_ref().map(special_of);
         if in_series(id).is_none() {
             last_of_vehicle[vehicle] = Some(ph.clone());
         }

@@ -34,6 +34,7 @@ use crate::vars::{Sample, Var};
 use autopilot::{attitude_error_body_rad, AttitudeTarget};
 use config::RigidBodyConfig;
 use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
+use std::borrow::Cow;
 
 /// Length of the 6DOF state vector.
 pub const DIM_6DOF: usize = super::FULL_DIM + 3;
@@ -147,7 +148,10 @@ impl<'a> Flight<'a> {
             s.aero_moment_body_nm = m.aero_moment_cg_nm;
         }
         let rb = self.rigid.as_ref().expect("6DOF phase");
-        if let Ok(mp) = self.current_mass_properties(rb, t_s, y[MASS], e.mass_flow_kg_s) {
+        let needs_mass_properties = rb.gravity_gradient || rb.target.is_some();
+        if let Some(Ok(mp)) =
+            needs_mass_properties.then(|| self.current_mass_properties(rb, t_s, y[MASS], e.mass_flow_kg_s))
+        {
             let q = state_attitude(y);
             s.gravity_gradient_moment_body_nm = self.gravity_gradient(rb, y, &q, &mp);
             if let Some(target) = &rb.target {
@@ -193,18 +197,18 @@ impl<'a> Flight<'a> {
     }
 
     /// The mass properties at time `t` and mass `mass` (kg) with mass flow `mdot` (kg/s): the
-    /// constant ones, or those of the inertia tables.
+    /// constant ones (borrowed), or those of the inertia tables.
     #[inline]
-    fn current_mass_properties(
+    fn current_mass_properties<'r>(
         &self,
-        rb: &RigidBody,
+        rb: &'r RigidBody,
         t: f64,
         mass: f64,
         mdot: f64,
-    ) -> Result<MassProperties, InertiaError> {
+    ) -> Result<Cow<'r, MassProperties>, InertiaError> {
         match &rb.fixed {
-            Some(mp) => Ok(mp.clone()),
-            None => self.mass_properties(rb, t, mass, mdot),
+            Some(mp) => Ok(Cow::Borrowed(mp)),
+            None => self.mass_properties(rb, t, mass, mdot).map(Cow::Owned),
         }
     }
 
